@@ -1,0 +1,38 @@
+# Set-up, the main job, the tests and the benchmarks. Every target installs what it
+# needs into .venv first, so on a fresh machine `make run` and `make test` are enough.
+PYTHON ?= python3
+VENV := .venv
+PY := $(VENV)/bin/python
+STAMP := $(VENV)/.installed
+
+.PHONY: setup run test test-fast bench lint clean
+
+setup: $(STAMP)
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --upgrade pip
+	$(PY) -m pip install --quiet -e ".[dev]"
+	touch $(STAMP)
+
+# the main job at the small embedded default scale
+run: $(STAMP)
+	$(VENV)/bin/tawbc-run
+
+# the whole suite, slow end-to-end tests included
+test: $(STAMP)
+	$(PY) -m pytest -n 2 tests
+
+test-fast: $(STAMP)
+	$(PY) -m pytest -n 2 -m "not slow" tests
+
+bench: $(STAMP)
+	$(PY) benchmarks/env_step.py
+	$(PY) benchmarks/height_query.py
+
+lint: $(STAMP)
+	$(VENV)/bin/ruff check .
+	$(VENV)/bin/ruff format --check .
+
+clean:
+	rm -rf $(VENV) .pytest_cache .ruff_cache

@@ -1,0 +1,129 @@
+"""Arm control: damped least squares IK in the world frame (the paper's "Arm Control").
+
+Each control step, with the 6-D pose error e = [p_goal - p_ee, rotvec(R_goal R_ee^T)]
+and the 6 x 6 world-frame Jacobian J of the end-effector site over the arm joints,
+dq = J^T (J J^T + lambda^2 I)^-1 e is added to the current arm joint positions to give
+the arm joint targets (clipped to the joint ranges). ``ArmKinematics`` also gives the
+arm's forward kinematics in the base frame, used by the goal sampler.
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numba
+import numpy as np
+
+from tawbc_data.sim import robot as R
+from tawbc_data.sim.mjcf import CONTROL_DT
+from tawbc_data.sim.rotations import matmul3, rotvec_from_mat
+
+IK_DAMPING = 0.05  # lambda
+IK_MAX_STEP = R.ARM_VELOCITY_LIMIT * CONTROL_DT  # rad per control step: the Z1's 3.14 rad/s
+
+
+@numba.njit(cache=True)
+def dls_targets_kernel(jacp, jacr, dof_adr, ee_pos, ee_rot, goal_pos, goal_rot, qpos, qpos_adr, lo, hi, damping, max_step):
+    """Arm joint targets q + dq, dq = J^T (J J^T + lambda^2 I)^-1 e, clipped to the joint ranges.
+
+    dq is scaled down so that no joint moves more than ``max_step``. J J^T + lambda^2 I
+    is symmetric positive definite: solved by Cholesky. Compiled, as it runs every
+    control step on a 6 x 6 system where numpy's per-call overhead dominates.
+    """
+    n = dof_adr.size
+    jac = np.empty((6, n))
+    for j in range(n):
+        for i in range(3):
+            jac[i, j] = jacp[i, dof_adr[j]]
+            jac[3 + i, j] = jacr[i, dof_adr[j]]
+    err = np.empty(6)
+    err[:3] = goal_pos - ee_pos
+    err[3:] = rotvec_from_mat(matmul3(goal_rot, ee_rot.T.copy()))
+    a = np.empty((6, 6))
+    for i in range(6):
+        for j in range(6):
+            a[i, j] = np.sum(jac[i] * jac[j]) + (damping * damping if i == j else 0.0)
+    low = np.zeros((6, 6))
+    for i in range(6):
+        for j in range(i + 1):
+            acc = a[i, j] - np.sum(low[i, :j] * low[j, :j])
+            low[i, j] = np.sqrt(acc) if i == j else acc / low[j, j]
+    y = np.empty(6)
+    for i in range(6):
+        y[i] = (err[i] - np.sum(low[i, :i] * y[:i])) / low[i, i]
+    x = np.empty(6)
+    for i in range(5, -1, -1):
+        x[i] = (y[i] - np.sum(low[i + 1 :, i] * x[i + 1 :])) / low[i, i]
+    dq = np.empty(n)
+    q = np.empty(n)
+    for j in range(n):
+        dq[j] = np.sum(jac[:, j] * x)
+        q[j] = qpos[qpos_adr[j]]
+    peak = np.max(np.abs(dq))
+    if peak > max_step:
+        dq *= max_step / peak
+    return np.minimum(np.maximum(q + dq, lo), hi)
+
+
+class ArmKinematics:
+    """DLS IK and FK of the Z1 on a compiled B2Z1 model."""
+
+    def __init__(self, model: mujoco.MjModel):
+        self.model = model
+        self.ee_site = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, "ee")
+        joints = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, j) for j in R.ARM_JOINTS]
+        self.qpos_adr = model.jnt_qposadr[joints]
+        self.dof_adr = model.jnt_dofadr[joints]
+        self.lo, self.hi = model.jnt_range[joints].T.copy()
+        self._jacp, self._jacr = np.zeros((3, model.nv)), np.zeros((3, model.nv))
+        self._scratch = mujoco.MjData(model)
+        self._scratch.qpos[:] = model.qpos0
+        self._scratch.qpos[3:7] = (1.0, 0.0, 0.0, 0.0)
+
+    def ee_pose(self, data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
+        return data.site_xpos[self.ee_site].copy(), data.site_xmat[self.ee_site].reshape(3, 3).copy()
+
+    def dls_targets(
+        self, data: mujoco.MjData, goal_pos: np.ndarray, goal_rot: np.ndarray, damping: float = IK_DAMPING
+    ) -> np.ndarray:
+        """Arm joint targets for one control step (needs kinematics and com positions of ``data``)."""
+        mujoco.mj_jacSite(self.model, data, self._jacp, self._jacr, self.ee_site)
+        return dls_targets_kernel(
+            self._jacp,
+            self._jacr,
+            self.dof_adr,
+            data.site_xpos[self.ee_site],
+            data.site_xmat[self.ee_site].reshape(3, 3),
+            goal_pos,
+            goal_rot,
+            data.qpos,
+            self.qpos_adr,
+            self.lo,
+            self.hi,
+            damping,
+            IK_MAX_STEP,
+        )
+
+    def fk_in_base(self, q_arm: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """End-effector position and rotation in the base frame for arm angles ``q_arm``."""
+        d = self._scratch
+        d.qpos[self.qpos_adr] = q_arm
+        d.qpos[:3] = 0.0
+        mujoco.mj_kinematics(self.model, d)
+        return d.site_xpos[self.ee_site].copy(), d.site_xmat[self.ee_site].reshape(3, 3).copy()
+
+    def solve(
+        self, goal_pos: np.ndarray, goal_rot: np.ndarray, q_start: np.ndarray, iterations: int = 300, base_qpos=None
+    ) -> np.ndarray:
+        """Iterate the DLS step kinematically (no dynamics) from ``q_start``; returns the final angles."""
+        d = self._scratch
+        d.qpos[:7] = (0, 0, 0, 1, 0, 0, 0) if base_qpos is None else base_qpos
+        d.qpos[self.qpos_adr] = q_start
+        for _ in range(iterations):
+            mujoco.mj_kinematics(self.model, d)
+            mujoco.mj_comPos(self.model, d)
+            d.qpos[self.qpos_adr] = self.dls_targets(d, goal_pos, goal_rot)
+        mujoco.mj_kinematics(self.model, d)
+        return d.qpos[self.qpos_adr].copy()
+
+    def scratch_ee_pose(self) -> tuple[np.ndarray, np.ndarray]:
+        return self.ee_pose(self._scratch)

@@ -1,0 +1,194 @@
+"""Base velocity commands and end-effector goals (the paper's "End-Effector Goal Sampling"
+and "Training Details").
+
+Base: v_x ~ U(-0.8, 0.8) m/s and yaw rate ~ U(-0.6, 0.6) rad/s in the heading frame,
+resampled every ``BASE_COMMAND_INTERVAL`` s, a share of them standing (both zero).
+
+EE goal, by mode:
+
+- ``fcp`` (the paper): position in spherical coordinates (l, p, y) around the centre of
+  the sampling frame S, which has G's orientation and sits at the fixed offset p_c in G
+  (the shoulder at the nominal stance); l in [0.4, 0.8] m, p (elevation) in
+  [-pi/3, pi/4], y in [-1.2, 1.2]; orientation rpy each ~ U(-pi/2, pi/2) in S.
+- ``base`` (ablation d): the same sphere fixed in the base frame B, centred on the
+  shoulder.
+- ``arm_config`` (pi_l): the pose, in B, of forward kinematics of a random arm
+  configuration within ``robot.ARM_SAMPLE_RANGE``.
+
+A goal is drawn every T_i s; candidates whose EE point or wrist is within 5 cm of the
+terrain or of the trunk are rejected and redrawn. Over the interval the command moves
+from the EE pose at the draw to the goal, p_cmd(t) = (1 - t/T_i) p_cur + (t/T_i) p_end
+(orientation by slerp). The paper's eq. (5) prints the two weights the other way round,
+which would jump to the goal and drift back; we follow the text ("interpolated with the
+current pose") and Deep WBC / VBC, which it cites.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numba
+import numpy as np
+
+from tawbc_data.sim import robot as R
+from tawbc_data.sim.rotations import mat_from_quat, mat_from_rpy, matmul3, matvec3, quat_from_mat, rpy_from_mat, slerp
+from tawbc_data.sim.sensing import NOMINAL_HEIGHT
+
+V_X_RANGE = (-0.8, 0.8)  # m/s
+YAW_RATE_RANGE = (-0.6, 0.6)  # rad/s
+STANDING_SHARE = 0.2
+BASE_COMMAND_INTERVAL = 5.0  # s
+
+EE_L_RANGE = (0.4, 0.8)  # m
+EE_P_RANGE = (-np.pi / 3, np.pi / 4)  # rad, elevation
+EE_Y_RANGE = (-1.2, 1.2)  # rad, azimuth
+EE_RPY_RANGE = (-np.pi / 2, np.pi / 2)  # rad, each of roll, pitch, yaw
+EE_GOAL_INTERVAL = 3.0  # s, T_i
+GOAL_MODES: tuple[str, ...] = ("fcp", "base", "arm_config")
+
+SHOULDER_IN_BASE = np.array([R.ARM_MOUNT[0], R.ARM_MOUNT[1], R.ARM_MOUNT[2] + R.SHOULDER_HEIGHT])
+SPHERE_CENTRE_IN_G = SHOULDER_IN_BASE + np.array([0.0, 0.0, NOMINAL_HEIGHT])  # p_c
+GOAL_CLEARANCE = 0.05  # m from terrain and trunk
+MAX_GOAL_TRIES = 100
+WRIST_TO_EE = R.EE_OFFSET_FROM_JOINT6
+ARM_MOUNT = np.array(R.ARM_MOUNT, dtype=np.float64)
+
+
+@dataclass(frozen=True)
+class BaseCommand:
+    v_x: float = 0.0
+    yaw_rate: float = 0.0
+
+    @property
+    def standing(self) -> bool:
+        return self.v_x == 0.0 and self.yaw_rate == 0.0
+
+    def as_array(self) -> np.ndarray:
+        return np.array([self.v_x, self.yaw_rate])
+
+
+def sample_base_command(rng: np.random.Generator) -> BaseCommand:
+    if rng.random() < STANDING_SHARE:
+        return BaseCommand()
+    return BaseCommand(float(rng.uniform(*V_X_RANGE)), float(rng.uniform(*YAW_RATE_RANGE)))
+
+
+@dataclass
+class EEGoal:
+    """A goal being interpolated, expressed in its frame ('G' or 'B')."""
+
+    frame: str
+    start_pos: np.ndarray
+    start_quat: np.ndarray
+    end_pos: np.ndarray
+    end_quat: np.ndarray
+    duration: float
+    elapsed: float = 0.0
+
+    def advance(self, dt: float) -> None:
+        self.elapsed = min(self.elapsed + dt, self.duration)
+
+    @property
+    def done(self) -> bool:
+        return self.elapsed >= self.duration - 1e-9
+
+    def pose(self) -> tuple[np.ndarray, np.ndarray]:
+        """Commanded (position, rotation matrix) in the goal's frame now."""
+        return interpolate_pose(self.start_pos, self.start_quat, self.end_pos, self.end_quat, self.elapsed / self.duration)
+
+    def command(self, frame_pos, frame_rot, base_pos, base_rot):
+        """The command now: (position, rotation) in the world, and the 6-D pose in the
+        arm-base frame (position, rpy) that o^p carries."""
+        return goal_command(
+            self.start_pos,
+            self.start_quat,
+            self.end_pos,
+            self.end_quat,
+            self.elapsed / self.duration,
+            frame_pos,
+            frame_rot,
+            base_pos,
+            base_rot,
+            ARM_MOUNT,
+        )
+
+
+@numba.njit(cache=True)
+def interpolate_pose(start_pos, start_quat, end_pos, end_quat, s):
+    """(1 - s) start + s end for the position, slerp for the orientation."""
+    return (1.0 - s) * start_pos + s * end_pos, mat_from_quat(slerp(start_quat, end_quat, s))
+
+
+@numba.njit(cache=True)
+def goal_command(start_pos, start_quat, end_pos, end_quat, s, frame_pos, frame_rot, base_pos, base_rot, mount):
+    pos, rot = interpolate_pose(start_pos, start_quat, end_pos, end_quat, s)
+    pos_w, rot_w = frame_pos + matvec3(frame_rot, pos), matmul3(frame_rot, rot)
+    rot_t = base_rot.T.copy()
+    cmd = np.empty(6)
+    cmd[:3] = matvec3(rot_t, pos_w - base_pos) - mount
+    cmd[3:] = rpy_from_mat(matmul3(rot_t, rot_w))
+    return pos_w, rot_w, cmd
+
+
+def spherical_offset(l: float, p: float, y: float) -> np.ndarray:
+    return l * np.array([np.cos(p) * np.cos(y), np.cos(p) * np.sin(y), np.sin(p)])
+
+
+def _inside_box(p_local: np.ndarray, centre, half, margin: float) -> bool:
+    return bool(np.all(np.abs(p_local - np.asarray(centre)) <= np.asarray(half) + margin))
+
+
+def collides_with_trunk(p_base: np.ndarray, margin: float = GOAL_CLEARANCE) -> bool:
+    """Is a point (base frame) within ``margin`` of the trunk, head, tail or lidar."""
+    if _inside_box(p_base, (0, 0, 0), R.TRUNK_HALF, margin):
+        return True
+    if _inside_box(p_base, R.HEAD_POS, R.HEAD_HALF, margin) or _inside_box(p_base, R.TAIL_POS, R.TAIL_HALF, margin):
+        return True
+    d = p_base - np.asarray(R.LIDAR_POS)
+    return bool(np.hypot(d[0], d[1]) <= R.LIDAR_RADIUS + margin and abs(d[2]) <= R.LIDAR_HALF_LENGTH + margin)
+
+
+class EEGoalSampler:
+    """Draws EE goals in one of ``GOAL_MODES``, rejecting terrain and trunk collisions."""
+
+    def __init__(self, mode: str, height_fn, arm_fk, interval: float = EE_GOAL_INTERVAL):
+        if mode not in GOAL_MODES:
+            raise ValueError(f"goal_sampling {mode!r} is unknown; allowed: {', '.join(GOAL_MODES)}")
+        self.mode, self.height_fn, self.arm_fk, self.interval = mode, height_fn, arm_fk, interval
+        self.frame = "G" if mode == "fcp" else "B"
+        lo = np.array([R.ARM_SAMPLE_RANGE[j][0] for j in R.ARM_JOINTS])
+        hi = np.array([R.ARM_SAMPLE_RANGE[j][1] for j in R.ARM_JOINTS])
+        self._arm_range = (lo, hi)
+        self._home = arm_fk(np.array(R.ARM_HOME))
+        self.rejected = 0  # candidates rejected so far (for diagnostics)
+
+    def _candidate(self, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+        if self.mode == "arm_config":
+            return self.arm_fk(rng.uniform(*self._arm_range))
+        centre = SPHERE_CENTRE_IN_G if self.mode == "fcp" else SHOULDER_IN_BASE
+        offset = spherical_offset(rng.uniform(*EE_L_RANGE), rng.uniform(*EE_P_RANGE), rng.uniform(*EE_Y_RANGE))
+        return centre + offset, mat_from_rpy(*rng.uniform(*EE_RPY_RANGE, 3))
+
+    def collides(self, pos_w, rot_w, base_pos, base_rot) -> bool:
+        wrist_w = pos_w - WRIST_TO_EE * rot_w[:, 0]
+        for p in (pos_w, wrist_w):
+            if p[2] < float(self.height_fn(p[0], p[1])) + GOAL_CLEARANCE:
+                return True
+            if collides_with_trunk(base_rot.T @ (p - base_pos)):
+                return True
+        return False
+
+    def sample(self, rng, frame_pos, frame_rot, base_pos, base_rot, ee_pos_w, ee_rot_w) -> EEGoal:
+        """A new goal in the frame (frame_pos, frame_rot), starting from the current EE pose."""
+        for _ in range(MAX_GOAL_TRIES):
+            pos, rot = self._candidate(rng)
+            if not self.collides(frame_pos + frame_rot @ pos, frame_rot @ rot, base_pos, base_rot):
+                break
+            self.rejected += 1
+        else:  # nothing collision-free drawn: hold the default arm pose
+            home_pos, rot = self._home
+            pos = base_rot @ home_pos + base_pos  # world
+            pos, rot = frame_rot.T @ (pos - frame_pos), frame_rot.T @ base_rot @ rot
+        start_pos = frame_rot.T @ (ee_pos_w - frame_pos)
+        start_rot = frame_rot.T @ ee_rot_w
+        return EEGoal(self.frame, start_pos, quat_from_mat(start_rot), pos, quat_from_mat(rot), self.interval)

@@ -1,0 +1,465 @@
+"""B2Z1Env: the paper's observation, commands and arm pipeline as a gymnasium env.
+
+Action: 12 leg joint targets as offsets from the default stance, scaled by
+``action_scale``; the arm follows the DLS IK toward the EE command. One control step
+(50 Hz) holds the targets for 10 physics steps of 2 ms, during which MuJoCo's position
+servos run the PD law (500 Hz).
+
+Observation (a Dict): ``proprio`` = o^p_t laid out by ``observation.PROPRIO_PARTS``,
+``extero`` = o^e_t (foot rings (4, 50), or the base grid (200,) for ablation b). The
+history and the latent are the policy's business.
+
+``info`` carries the privileged state (friction, payload, motor strength, base linear
+velocity, foot contact forces, terrain type and level under the robot, FCP, EE pose
+and goal), the gate I(s), and the reward terms of Table I by name.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+from typing import ClassVar
+
+import gymnasium as gym
+import mujoco
+import numba
+import numpy as np
+
+from tawbc_data.sim import robot as R
+from tawbc_data.sim.arm_ik import ArmKinematics
+from tawbc_data.sim.commands import (
+    BASE_COMMAND_INTERVAL,
+    EE_GOAL_INTERVAL,
+    GOAL_MODES,
+    BaseCommand,
+    EEGoalSampler,
+    sample_base_command,
+)
+from tawbc_data.sim.gait import GaitClock
+from tawbc_data.sim.mjcf import CONTROL_DT, SUBSTEPS, compile_model
+from tawbc_data.sim.observation import EXTERO_MODES, PROPRIO_DIM, assemble_proprio
+from tawbc_data.sim.rewards import REWARD_NAMES, SOFT_LIMIT, WEIGHT_VECTOR, as_dict, reward_terms
+from tawbc_data.sim.rotations import quat_from_mat
+from tawbc_data.sim.sensing import (
+    GRID_OFFSETS,
+    NOMINAL_HEIGHT,
+    POINTS_PER_FOOT,
+    FootContactPlane,
+    perceive,
+)
+from tawbc_data.sim.terrain import NUM_LEVELS, QUASI_LEVEL_TYPES, TERRAIN_TYPES, Course, CourseSpec
+
+FRICTION_RANGE = (0.4, 1.2)
+PAYLOAD_RANGE = (-1.0, 5.0)  # kg on the trunk
+MOTOR_STRENGTH_RANGE = (0.9, 1.1)  # scale of leg servo gains and torque limits
+NOMINAL_FRICTION, NOMINAL_PAYLOAD, NOMINAL_MOTOR_STRENGTH = 0.8, 0.0, 1.0
+ROLL_LIMIT, PITCH_LIMIT = 0.8, 1.2  # rad: beyond either the episode ends as a fall
+BLOWUP_VELOCITY = 1e3  # |qvel| beyond this is numerical instability
+SETTLE_STEPS = 50  # physics steps on default targets after spawning
+SPAWN_JITTER = 0.3  # m, uniform around the tile centre, inside its flat platform
+
+
+@dataclass(frozen=True)
+class EnvConfig:
+    """Options of ``tawbc/B2Z1-v0``; each is validated on construction."""
+
+    terrain: str = "course"  # "course" (every type x level) or one tile type
+    level: int | None = None  # tile level; on the course, restricts spawning to one level
+    seed: int = 0  # terrain layout seed (episodes are seeded by reset(seed=...))
+    goal_sampling: str = "fcp"  # one of commands.GOAL_MODES
+    domain_randomization: bool = True
+    episode_length_s: float = 20.0
+    exteroception: str = "rings"  # "rings" (foot-centric) or "grid" (base-centric, ablation b)
+    action_scale: float = 0.25
+    base_command_interval_s: float = BASE_COMMAND_INTERVAL
+    ee_goal_interval_s: float = EE_GOAL_INTERVAL
+
+    def __post_init__(self):
+        allowed = ("course", *TERRAIN_TYPES)
+        if self.terrain not in allowed:
+            raise ValueError(f"terrain {self.terrain!r} is unknown; allowed: {', '.join(allowed)}")
+        if self.level is not None and (
+            isinstance(self.level, bool) or not isinstance(self.level, (int, np.integer)) or not 0 <= self.level < NUM_LEVELS
+        ):
+            raise ValueError(f"level {self.level!r} is out of range; allowed: None or an integer 0..{NUM_LEVELS - 1}")
+        if not isinstance(self.seed, (int, np.integer)) or isinstance(self.seed, bool) or self.seed < 0:
+            raise ValueError(f"seed {self.seed!r} is out of range; allowed: an integer >= 0")
+        if self.goal_sampling not in GOAL_MODES:
+            raise ValueError(f"goal_sampling {self.goal_sampling!r} is unknown; allowed: {', '.join(GOAL_MODES)}")
+        if not isinstance(self.domain_randomization, bool):
+            raise ValueError(f"domain_randomization {self.domain_randomization!r} is invalid; allowed: True or False")
+        for name, lo, hi in (
+            ("episode_length_s", CONTROL_DT, 3600.0),
+            ("action_scale", 0.01, 2.0),
+            ("base_command_interval_s", CONTROL_DT, 3600.0),
+            ("ee_goal_interval_s", CONTROL_DT, 3600.0),
+        ):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not lo <= value <= hi:
+                raise ValueError(f"{name} {value!r} is out of range; allowed: {lo} to {hi}")
+        if self.exteroception not in EXTERO_MODES:
+            raise ValueError(f"exteroception {self.exteroception!r} is unknown; allowed: {', '.join(EXTERO_MODES)}")
+
+    @classmethod
+    def from_options(cls, **options) -> EnvConfig:
+        names = [f.name for f in dataclasses.fields(cls)]
+        for key in options:
+            if key not in names:
+                raise ValueError(f"option {key!r} is unknown; allowed: {', '.join(names)}")
+        return cls(**options)
+
+    def course_spec(self) -> CourseSpec:
+        if self.terrain == "course":
+            return CourseSpec(seed=self.seed)
+        return CourseSpec.tile(self.terrain, self.level or 0, seed=self.seed)
+
+
+def _ids(model, kind, names) -> np.ndarray:
+    return np.array([mujoco.mj_name2id(model, kind, n) for n in names])
+
+
+@dataclass(frozen=True)
+class _Views:
+    qpos: np.ndarray
+    qvel: np.ndarray
+    ctrl: np.ndarray
+    sensordata: np.ndarray
+    site_xpos: np.ndarray
+    trunk_xmat: np.ndarray
+    actuator_force: np.ndarray  # legs
+
+
+@numba.njit(cache=True)
+def _set_leg_targets(ctrl, action, default, scale, lo, hi):
+    for i in range(action.size):
+        ctrl[i] = min(max(default[i] + scale * action[i], lo[i]), hi[i])
+
+
+@numba.njit(cache=True)
+def _state_ok(qpos, qvel, limit):
+    """Finite positions and velocities, no speed beyond ``limit``."""
+    for x in qpos:
+        if not np.isfinite(x):
+            return False
+    for x in qvel:
+        if not np.isfinite(x) or abs(x) > limit:
+            return False
+    return True
+
+
+class B2Z1Env(gym.Env):
+    metadata: ClassVar[dict] = {"render_modes": [], "render_fps": round(1 / CONTROL_DT)}
+
+    def __init__(self, config: EnvConfig | None = None, **options):
+        if config is not None and options:
+            raise ValueError("pass either an EnvConfig or keyword options, not both")
+        self.config = config if config is not None else EnvConfig.from_options(**options)
+        self.course = Course(self.config.course_spec())
+        self.model = compile_model(self.course)
+        self.data = mujoco.MjData(self.model)
+        self.arm = ArmKinematics(self.model)
+        self._index_model()
+        d = self.data
+        # views into MjData (stable for its lifetime): attribute access on MjData builds a
+        # new array object each time, which the step path would pay dozens of times
+        self._views = _Views(
+            d.qpos, d.qvel, d.ctrl, d.sensordata, d.site_xpos, d.xmat[self._trunk], d.actuator_force[: len(R.LEG_JOINTS)]
+        )
+
+        lo = np.array([R.JOINT_RANGE[R.joint_kind(j)][0] for j in R.LEG_JOINTS])
+        hi = np.array([R.JOINT_RANGE[R.joint_kind(j)][1] for j in R.LEG_JOINTS])
+        self._leg_lo, self._leg_hi = lo, hi
+        scale = self.config.action_scale
+        self.action_space = gym.spaces.Box(
+            ((lo - R.DEFAULT_LEG_Q) / scale).astype(np.float32), ((hi - R.DEFAULT_LEG_Q) / scale).astype(np.float32)
+        )
+        extero_shape = (4, POINTS_PER_FOOT) if self.config.exteroception == "rings" else (len(GRID_OFFSETS),)
+        self.observation_space = gym.spaces.Dict(
+            {
+                "proprio": gym.spaces.Box(-np.inf, np.inf, (PROPRIO_DIM,), np.float32),
+                "extero": gym.spaces.Box(-np.inf, np.inf, extero_shape, np.float32),
+            }
+        )
+        self.goal_sampler = EEGoalSampler(
+            self.config.goal_sampling, self.course.height, self.arm.fk_in_base, self.config.ee_goal_interval_s
+        )
+        self._episode_steps = round(self.config.episode_length_s / CONTROL_DT)
+        self._spawn_tiles = [
+            t
+            for t in self.course.tiles
+            if self.config.level is None or self.config.terrain != "course" or t.level == self.config.level
+        ]
+
+    # ------------------------------------------------------------------ model
+    def _index_model(self) -> None:
+        m = self.model
+        J = mujoco.mjtObj.mjOBJ_JOINT
+        obs_joints = _ids(m, J, R.OBS_JOINTS)
+        self._q_adr = m.jnt_qposadr[obs_joints]
+        self._dq_adr = m.jnt_dofadr[obs_joints]
+        self._leg_q_adr = self._q_adr[:12]
+        self._arm_q_adr = self._q_adr[12:]
+        self._hip_idx = np.array([i for i, j in enumerate(R.LEG_JOINTS) if j.endswith("hip_joint")])
+        lo, hi = m.jnt_range[obs_joints].T
+        mid, half = (lo + hi) / 2, (hi - lo) / 2
+        self._soft_lo, self._soft_hi = mid - SOFT_LIMIT * half, mid + SOFT_LIMIT * half
+        self._gripper_q_adr = m.jnt_qposadr[mujoco.mj_name2id(m, J, R.GRIPPER_JOINT)]
+        self._trunk = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "trunk")
+        self._foot_sites = _ids(m, mujoco.mjtObj.mjOBJ_SITE, [f"{leg}_foot" for leg in R.LEGS])
+        self._foot_geoms = _ids(m, mujoco.mjtObj.mjOBJ_GEOM, [f"{leg}_foot" for leg in R.LEGS])
+        adr = np.array([m.sensor_adr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SENSOR, f"{leg}_foot")] for leg in R.LEGS])
+        self._force_adr = adr  # contact sensor data: found, force (3), pos (3)
+        self._trunk_contact_adr = m.sensor_adr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SENSOR, "trunk_contact")]
+        self._mount = np.asarray(R.ARM_MOUNT, dtype=np.float64)
+        self._foot_centric = self.config.exteroception == "rings"
+        self._leg_actuators = _ids(m, mujoco.mjtObj.mjOBJ_ACTUATOR, R.LEG_JOINTS)
+        self._nominal = {
+            "friction": m.geom_friction[self._foot_geoms, 0].copy(),
+            "mass": m.body_mass[self._trunk],
+            "inertia": m.body_inertia[self._trunk].copy(),
+            "gain": m.actuator_gainprm[self._leg_actuators, 0].copy(),
+            "bias": m.actuator_biasprm[self._leg_actuators, :3].copy(),
+            "force": m.actuator_forcerange[self._leg_actuators].copy(),
+        }
+
+    def _apply_physics_params(self, friction: float, payload: float, strength: float) -> None:
+        m, nom = self.model, self._nominal
+        m.geom_friction[self._foot_geoms, 0] = friction
+        m.body_mass[self._trunk] = nom["mass"] + payload
+        m.body_inertia[self._trunk] = nom["inertia"] * (nom["mass"] + payload) / nom["mass"]
+        m.actuator_gainprm[self._leg_actuators, 0] = nom["gain"] * strength
+        m.actuator_biasprm[self._leg_actuators, :3] = nom["bias"] * strength
+        m.actuator_forcerange[self._leg_actuators] = nom["force"] * strength
+        self.physics_params = {"friction": friction, "payload": payload, "motor_strength": strength}
+
+    # ------------------------------------------------------------------ gym API
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        if options:
+            raise ValueError(f"reset options {sorted(options)} are unknown; B2Z1Env.reset takes none")
+        rng = self.np_random
+        if self.config.domain_randomization:
+            self._apply_physics_params(
+                float(rng.uniform(*FRICTION_RANGE)), float(rng.uniform(*PAYLOAD_RANGE)), float(rng.uniform(*MOTOR_STRENGTH_RANGE))
+            )
+        else:
+            self._apply_physics_params(NOMINAL_FRICTION, NOMINAL_PAYLOAD, NOMINAL_MOTOR_STRENGTH)
+
+        m, d = self.model, self.data
+        mujoco.mj_resetData(m, d)
+        tile = self._spawn_tiles[int(rng.integers(len(self._spawn_tiles)))]
+        xy = np.array(tile.centre) + rng.uniform(-SPAWN_JITTER, SPAWN_JITTER, 2)
+        yaw = float(rng.uniform(-np.pi, np.pi))
+        d.qpos[:3] = (xy[0], xy[1], self.course.height(xy[0], xy[1]) + NOMINAL_HEIGHT + 0.005)
+        d.qpos[3:7] = (np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2))
+        d.qpos[self._leg_q_adr] = R.DEFAULT_LEG_Q
+        d.qpos[self._arm_q_adr] = R.DEFAULT_ARM_Q
+        d.ctrl[:] = np.concatenate([R.DEFAULT_LEG_Q, R.DEFAULT_ARM_Q, [0.0]])
+        mujoco.mj_step(m, d, nstep=SETTLE_STEPS)
+        d.time = 0.0
+        self._refresh_kinematics()
+
+        self.steps = 0
+        self.clock = GaitClock()
+        zero = np.zeros(12)
+        self._actions = (zero, zero, zero)
+        foot_pos = d.site_xpos[self._foot_sites]
+        self._foot_prev = foot_pos.copy()
+        self.fcp = FootContactPlane(foot_pos - np.array([0.0, 0.0, R.FOOT_RADIUS]))
+        self._base_timer = 0.0
+        self._set_base_command(sample_base_command(rng))
+        self._sense()
+        self._new_goal()
+        self._sense_goal()
+        self.reward_terms = np.zeros(len(REWARD_NAMES))
+        return self._observation(), self._info(unstable=False)
+
+    def step(self, action):
+        a = np.array(action, dtype=np.float64)
+        if a.shape != (12,):
+            raise ValueError(f"action must have shape (12,), got {a.shape}")
+        if not np.isfinite(a).all():
+            raise ValueError("action contains NaN or inf")
+        m, d, v = self.model, self.data, self._views
+        _set_leg_targets(v.ctrl, a, R.DEFAULT_LEG_Q, self.config.action_scale, self._leg_lo, self._leg_hi)
+        v.ctrl[12:18] = self.arm.dls_targets(d, self.goal_pos_w, self.goal_rot_w)
+        good_qpos, good_qvel = v.qpos.copy(), v.qvel.copy()
+        bad_qacc = d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number
+        mujoco.mj_step(m, d, nstep=SUBSTEPS)
+        unstable = not _state_ok(v.qpos, v.qvel, BLOWUP_VELOCITY) or (
+            d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number > bad_qacc
+        )
+        if unstable:  # keep the caller's arrays finite: restore the last good state
+            v.qpos[:], v.qvel[:] = good_qpos, good_qvel
+            d.qacc_warmstart[:] = 0.0
+            mujoco.mj_forward(m, d)
+        self._refresh_kinematics()
+
+        self.steps += 1
+        self._actions = (a, self._actions[0], self._actions[1])
+        self.clock.advance(CONTROL_DT)
+        self._base_timer += CONTROL_DT
+        if self._base_timer >= self.config.base_command_interval_s - 1e-9:
+            self._base_timer = 0.0
+            self._set_base_command(sample_base_command(self.np_random))
+        self._sense()
+        self.goal.advance(CONTROL_DT)
+        if self.goal.done:
+            self._new_goal()
+        self._sense_goal()
+
+        self.reward_terms = self._reward_terms()
+        fell = self._fell()
+        terminated = fell or unstable
+        truncated = not terminated and (self.steps >= self._episode_steps or self._off_course)
+        info = self._info(unstable=unstable)
+        info["fall"] = fell
+        return self._observation(), float(self.reward_terms @ WEIGHT_VECTOR), terminated, truncated, info
+
+    # ------------------------------------------------------------------ internals
+    def _refresh_kinematics(self) -> None:
+        # mj_step leaves positions computed for the state before its last integration;
+        # bring body and site poses (and the Jacobian's com quantities) to the current qpos
+        mujoco.mj_kinematics(self.model, self.data)
+        mujoco.mj_comPos(self.model, self.data)
+
+    def _sense(self) -> None:
+        """Base state, contacts, FCP and exteroception from the current MuJoCo data."""
+        v, fcp = self._views, self.fcp
+        (
+            self.base_pos,
+            self.base_rot,
+            self.rpy,
+            self.foot_force,
+            self.contact,
+            self.foot_pos,
+            fcp.normal,
+            fcp.offset,
+            fcp.updated,
+            extero,
+            self.foot_clearance,
+            self.ground_under_base,
+            self.g_pos,
+            self.g_rot,
+        ) = perceive(
+            v.qpos,
+            v.trunk_xmat,
+            v.site_xpos,
+            self._foot_sites,
+            v.sensordata,
+            self._force_adr,
+            fcp.normal,
+            fcp.offset,
+            self._foot_centric,
+            self.course.kernel_args,
+        )
+        self.yaw = self.rpy[2]
+        self.extero = extero if self._foot_centric else extero[0]
+        self._trunk_contact = v.sensordata[self._trunk_contact_adr] > 0
+        tile = self.course.tile_index(self.base_pos[0], self.base_pos[1])
+        self._off_course = tile == -2
+        if tile >= 0:
+            self.terrain_type, self.terrain_level = self.course.tiles[tile].kind, self.course.tiles[tile].level
+        else:
+            self.terrain_type, self.terrain_level = "flat", 0
+
+    def _set_base_command(self, command: BaseCommand) -> None:
+        self.base_command = command
+        self._base_cmd_array = command.as_array()
+
+    def _goal_frame(self) -> tuple[np.ndarray, np.ndarray]:
+        if self.goal_sampler.frame == "G":
+            return self.g_pos, self.g_rot
+        return self.base_pos, self.base_rot
+
+    def _new_goal(self) -> None:
+        ee_pos, ee_rot = self.arm.ee_pose(self.data)
+        frame_pos, frame_rot = self._goal_frame()
+        self.goal = self.goal_sampler.sample(self.np_random, frame_pos, frame_rot, self.base_pos, self.base_rot, ee_pos, ee_rot)
+
+    def _sense_goal(self) -> None:
+        """The EE command in the world and in the arm-base frame, and the EE pose."""
+        frame_pos, frame_rot = self._goal_frame()
+        self.goal_pos_w, self.goal_rot_w, self.ee_cmd = self.goal.command(frame_pos, frame_rot, self.base_pos, self.base_rot)
+        self.ee_pos, self.ee_rot = self.arm.ee_pose(self.data)
+
+    def _observation(self) -> dict[str, np.ndarray]:
+        v = self._views
+        proprio = assemble_proprio(
+            self.rpy,
+            v.qpos,
+            v.qvel,
+            self._q_adr,
+            self._dq_adr,
+            self._actions[0],
+            self._base_cmd_array,
+            self.ee_cmd,
+            self.contact,
+            self.clock.phase,
+        )
+        return {"proprio": proprio, "extero": self.extero.astype(np.float32)}
+
+    @property
+    def gate(self) -> int:
+        """I(s): 1 on quasi-level terrain or under a standing base command."""
+        return int(self.terrain_type in QUASI_LEVEL_TYPES or self.base_command.standing)
+
+    def _fell(self) -> bool:
+        return bool(self._trunk_contact or abs(self.rpy[0]) > ROLL_LIMIT or abs(self.rpy[1]) > PITCH_LIMIT)
+
+    def _reward_terms(self) -> np.ndarray:
+        v = self._views
+        a0, a1, a2 = self._actions
+        terms = reward_terms(
+            v.qvel,
+            self.base_rot,
+            self._base_cmd_array,
+            self.ee_pos,
+            self.ee_rot,
+            self.goal_pos_w,
+            self.goal_rot_w,
+            self.base_pos[2] - self.ground_under_base,
+            self.g_rot,
+            v.qpos,
+            self._q_adr,
+            self._hip_idx,
+            R.DEFAULT_LEG_Q,
+            self.foot_clearance,
+            self.clock.phase,
+            self.base_command.standing,
+            self.contact,
+            self.foot_pos,
+            self._foot_prev,
+            CONTROL_DT,
+            v.actuator_force,
+            a0,
+            a1,
+            a2,
+            self._soft_lo,
+            self._soft_hi,
+        )
+        self._foot_prev = self.foot_pos
+        return terms
+
+    def _info(self, unstable: bool) -> dict:
+        return {
+            **self.physics_params,
+            "base_lin_vel": self._views.qvel[:3].copy(),  # world frame
+            "contact_forces": self.foot_force,
+            "terrain_type": self.terrain_type,
+            "terrain_level": self.terrain_level,
+            "fcp_normal": self.fcp.normal,
+            "fcp_offset": self.fcp.offset,
+            "fcp_updated": self.fcp.updated,
+            "ee_pos": self.ee_pos,
+            "ee_quat": quat_from_mat(self.ee_rot),
+            "ee_goal_pos": self.goal_pos_w,
+            "ee_goal_quat": quat_from_mat(self.goal_rot_w),
+            "base_command": self._base_cmd_array.copy(),
+            "gate": self.gate,
+            "reward_terms": as_dict(self.reward_terms),
+            "numerical_instability": unstable,
+        }
+
+
+__all__ = ["B2Z1Env", "EnvConfig"]
