@@ -257,6 +257,7 @@ class B2Z1Env(gym.Env):
         d.ctrl[:] = np.concatenate([R.DEFAULT_LEG_Q, R.DEFAULT_ARM_Q, [0.0]])
         mujoco.mj_step(m, d, nstep=SETTLE_STEPS)
         d.time = 0.0
+        self._good_state = (d.qpos.copy(), d.qvel.copy(), d.time)
         self._refresh_kinematics()
 
         self.steps = 0
@@ -283,16 +284,15 @@ class B2Z1Env(gym.Env):
         m, d, v = self.model, self.data, self._views
         _set_leg_targets(v.ctrl, a, R.DEFAULT_LEG_Q, self.config.action_scale, self._leg_lo, self._leg_hi)
         v.ctrl[12:18] = self.arm.dls_targets(d, self.goal_pos_w, self.goal_rot_w)
-        good_qpos, good_qvel = v.qpos.copy(), v.qvel.copy()
-        bad_qacc = d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number
+        self.arm.hold_against_gravity(d)
         mujoco.mj_step(m, d, nstep=SUBSTEPS)
-        unstable = not _state_ok(v.qpos, v.qvel, BLOWUP_VELOCITY) or (
-            d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number > bad_qacc
-        )
-        if unstable:  # keep the caller's arrays finite: restore the last good state
-            v.qpos[:], v.qvel[:] = good_qpos, good_qvel
+        unstable = not _state_ok(v.qpos, v.qvel, BLOWUP_VELOCITY)
+        if unstable:  # keep the caller's arrays finite: back to the end of the last good step
+            v.qpos[:], v.qvel[:], d.time = self._good_state
             d.qacc_warmstart[:] = 0.0
             mujoco.mj_forward(m, d)
+        else:
+            self._good_state = (v.qpos.copy(), v.qvel.copy(), d.time)
         self._refresh_kinematics()
 
         self.steps += 1
@@ -448,7 +448,7 @@ class B2Z1Env(gym.Env):
             "contact_forces": self.foot_force,
             "terrain_type": self.terrain_type,
             "terrain_level": self.terrain_level,
-            "fcp_normal": self.fcp.normal,
+            "fcp_normal": self.fcp.normal.copy(),
             "fcp_offset": self.fcp.offset,
             "fcp_updated": self.fcp.updated,
             "ee_pos": self.ee_pos,

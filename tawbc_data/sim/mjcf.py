@@ -132,7 +132,10 @@ def build_mjcf(course: Course) -> str:
     trunk_box = _f(R.TRUNK_HALF)
     return f"""<mujoco model="b2z1">
   <compiler angle="radian" autolimits="true"/>
-  <option timestep="{PHYSICS_DT}" integrator="implicitfast"/>
+  <option timestep="{PHYSICS_DT}" integrator="implicitfast">
+    <!-- the env detects NaN / blow-up itself, ends the episode and restores a finite state -->
+    <flag autoreset="disable"/>
+  </option>
   <default>
     <default class="terrain">
       <geom group="{TERRAIN_GROUP}" contype="{_TERRAIN}" conaffinity="{_BODY | _DISTAL}"
@@ -146,8 +149,8 @@ def build_mjcf(course: Course) -> str:
     </default>
     <default class="visual"><geom group="2" contype="0" conaffinity="0"/></default>
     <default class="leg"><joint damping="{R.LEG_JOINT_DAMPING}" armature="{R.LEG_JOINT_ARMATURE}"/></default>
-    <default class="arm"><joint damping="1" armature="0.01"/></default>
-    <default class="gripper"><joint damping="0.5" armature="0.01"/></default>
+    <default class="arm"><joint damping="{R.ARM_JOINT_DAMPING}" armature="{R.ARM_JOINT_ARMATURE}"/></default>
+    <default class="gripper"><joint damping="{R.ARM_JOINT_DAMPING}" armature="{R.ARM_JOINT_ARMATURE}"/></default>
   </default>
   <asset>
 {assets}

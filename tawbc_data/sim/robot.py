@@ -69,6 +69,9 @@ TORQUE_LIMIT: dict[str, float] = {
 VELOCITY_LIMIT: dict[str, float] = {"hip": 23.0, "thigh": 23.0, "calf": 14.0}
 ARM_VELOCITY_LIMIT = 3.14
 LEG_JOINT_DAMPING, LEG_JOINT_ARMATURE = 1.0, 0.1
+# Z1 joints: reflected rotor inertia as on the legs; with much less, the stiff wrist
+# servo chattered against its 30 N m limit instead of tracking
+ARM_JOINT_DAMPING, ARM_JOINT_ARMATURE = 1.0, 0.1
 
 # position-servo gains (PD runs at the physics rate, 500 Hz). Legs: stiffer than the
 # 160-200 of public RL setups (Unitree's stand example uses 1000) so that default targets hold the stance within 2 cm of

@@ -1,0 +1,223 @@
+"""tawbc/B2Z1-v0: the gymnasium contract, observation layout, privileged info, gate,
+domain randomisation, termination, rewards and bad input."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+import tawbc_data  # noqa: F401  (registers the env)
+from tawbc_data.sim import robot as R
+from tawbc_data.sim.commands import GOAL_MODES, BaseCommand
+from tawbc_data.sim.env import FRICTION_RANGE, MOTOR_STRENGTH_RANGE, PAYLOAD_RANGE, B2Z1Env, EnvConfig
+from tawbc_data.sim.gait import phase_from_signal
+from tawbc_data.sim.observation import PROPRIO_DIM, PROPRIO_SLICES
+from tawbc_data.sim.rewards import REWARD_WEIGHTS
+from tawbc_data.sim.terrain import TERRAIN_TYPES
+
+TABLE_I = {
+    "base_yaw_rate": 2.0,
+    "base_lin_vel": 1.5,
+    "arm_pose": 1.8,
+    "base_height": -5.0,
+    "base_pitch": -0.1,
+    "base_hip": -0.8,
+    "feet_height": -4.5,
+    "feet_drag": -0.25,
+    "feet_gait": -3.0,
+    "torque": -1e-7,
+    "smoothness": -0.015,
+    "dof_limit": -1.5,
+}
+
+
+@pytest.fixture(scope="module")
+def flat_env():
+    return B2Z1Env(terrain="flat", level=3)
+
+
+def test_passes_gymnasiums_env_checker():
+    env = gym.make("tawbc/B2Z1-v0", terrain="steps", level=2, episode_length_s=2.0)
+    check_env(env.unwrapped, skip_render_check=True)
+    assert env.unwrapped.model.nu == 19 and env.unwrapped.data.qpos.shape == (env.unwrapped.model.nq,)
+
+
+def test_observation_layout_matches_the_simulator(flat_env):
+    env = flat_env
+    obs, info = env.reset(seed=4)
+    for _ in range(30):
+        obs, *_, info = env.step(np.full(12, 0.1))
+    p = obs["proprio"]
+    assert p.shape == (PROPRIO_DIM,) == (70,) and p.dtype == np.float32 and obs["extero"].shape == (4, 50)
+    d = env.data
+    np.testing.assert_allclose(p[PROPRIO_SLICES["q"]], d.qpos[env._q_adr], atol=1e-6)
+    np.testing.assert_allclose(p[PROPRIO_SLICES["dq"]], d.qvel[env._dq_adr], atol=1e-4)
+    np.testing.assert_allclose(p[PROPRIO_SLICES["base_ang_vel"]], d.qvel[3:6], atol=1e-5)
+    np.testing.assert_allclose(p[PROPRIO_SLICES["last_action"]], 0.1, atol=1e-7)
+    np.testing.assert_allclose(p[PROPRIO_SLICES["base_cmd"]], info["base_command"], atol=1e-7)
+    np.testing.assert_array_equal(p[PROPRIO_SLICES["foot_contact"]], info["contact_forces"][:, 2] > 5.0)
+    assert phase_from_signal(p[PROPRIO_SLICES["gait_clock"]]) == pytest.approx(env.clock.phase, abs=1e-5)
+    # the EE command is the world goal seen from the arm base
+    ee_cmd = p[PROPRIO_SLICES["ee_cmd"]].astype(np.float64)
+    goal_w = env.base_pos + env.base_rot @ (np.array(R.ARM_MOUNT) + ee_cmd[:3])
+    np.testing.assert_allclose(goal_w, info["ee_goal_pos"], atol=1e-5)
+    # privileged state
+    for key in (
+        "friction",
+        "payload",
+        "motor_strength",
+        "base_lin_vel",
+        "contact_forces",
+        "terrain_type",
+        "terrain_level",
+        "fcp_normal",
+        "fcp_offset",
+        "ee_pos",
+        "ee_quat",
+        "ee_goal_pos",
+        "ee_goal_quat",
+        "gate",
+    ):
+        assert key in info, key
+    np.testing.assert_allclose(info["base_lin_vel"], d.qvel[:3])
+    assert info["terrain_type"] == "flat" and info["terrain_level"] == 3
+
+
+def test_deterministic_under_a_seed():
+    runs = []
+    for seed in (11, 11, 12):
+        env = B2Z1Env(terrain="course", level=4)
+        obs, _ = env.reset(seed=seed)
+        rng = np.random.default_rng(0)
+        trace = [obs["proprio"].copy()]
+        for _ in range(40):
+            obs, reward, *_ = env.step(rng.uniform(-0.3, 0.3, 12))
+            trace.append(np.append(obs["proprio"], reward))
+        runs.append(np.concatenate(trace))
+    np.testing.assert_array_equal(runs[0], runs[1])
+    assert not np.array_equal(runs[0], runs[2])
+
+
+def test_domain_randomisation_is_seeded_and_can_be_switched_off():
+    env = B2Z1Env(terrain="flat")
+    seen = []
+    for seed in range(8):
+        _, info = env.reset(seed=seed)
+        assert FRICTION_RANGE[0] <= info["friction"] <= FRICTION_RANGE[1]
+        assert PAYLOAD_RANGE[0] <= info["payload"] <= PAYLOAD_RANGE[1]
+        assert MOTOR_STRENGTH_RANGE[0] <= info["motor_strength"] <= MOTOR_STRENGTH_RANGE[1]
+        foot = env.model.geom("FL_foot").id
+        assert env.model.geom_friction[foot, 0] == info["friction"]
+        seen.append(info["friction"])
+    assert len(set(seen)) == 8
+    env = B2Z1Env(terrain="flat", domain_randomization=False)
+    _, info = env.reset(seed=3)
+    assert (info["friction"], info["payload"], info["motor_strength"]) == (0.8, 0.0, 1.0)
+
+
+def test_gate_is_one_on_quasi_level_ground_or_when_standing():
+    env = B2Z1Env(terrain="stairs_up", level=5, domain_randomization=False)
+    env.reset(seed=0)
+    env._set_base_command(BaseCommand(0.5, 0.0))
+    assert env.gate == 0
+    env._set_base_command(BaseCommand())
+    assert env.gate == 1
+    flat = B2Z1Env(terrain="flat", domain_randomization=False)
+    flat.reset(seed=0)
+    flat._set_base_command(BaseCommand(0.5, 0.2))
+    assert flat.gate == 1
+
+
+def test_a_fall_terminates_the_episode():
+    env = B2Z1Env(terrain="flat", domain_randomization=False)
+    env.reset(seed=0)
+    env.data.qpos[3:7] = (np.cos(0.75), np.sin(0.75), 0.0, 0.0)  # rolled 1.5 rad
+    _, _, terminated, truncated, info = env.step(np.zeros(12))
+    assert terminated and not truncated and info["fall"] and not info["numerical_instability"]
+
+
+def test_numerical_instability_ends_the_episode_without_crashing():
+    env = B2Z1Env(terrain="flat", domain_randomization=False)
+    env.reset(seed=0)
+    for _ in range(5):
+        env.step(np.zeros(12))
+    env.data.qvel[8] = np.nan
+    obs, reward, terminated, _, info = env.step(np.zeros(12))
+    assert terminated and info["numerical_instability"]
+    assert np.isfinite(obs["proprio"]).all() and np.isfinite(obs["extero"]).all() and np.isfinite(reward)
+    env.data.qvel[:] = 1e9  # blow-up
+    _, _, terminated, _, info = env.step(np.zeros(12))
+    assert terminated and info["numerical_instability"]
+    obs, _ = env.reset(seed=1)
+    assert np.isfinite(obs["proprio"]).all()
+
+
+def test_reward_terms_are_table_i_by_name():
+    assert REWARD_WEIGHTS == TABLE_I
+    env = B2Z1Env(terrain="flat", domain_randomization=False)
+    env.reset(seed=0)
+    _, reward, _, _, info = env.step(np.zeros(12))
+    terms = info["reward_terms"]
+    assert set(terms) == set(TABLE_I)
+    assert reward == pytest.approx(sum(TABLE_I[k] * v for k, v in terms.items()))
+    for k in ("base_yaw_rate", "base_lin_vel", "arm_pose"):
+        assert 0.0 < terms[k] <= 1.0
+    assert all(terms[k] >= 0 for k in TABLE_I)
+
+
+def test_episode_length_truncates():
+    env = B2Z1Env(terrain="flat", episode_length_s=0.2, domain_randomization=False)
+    env.reset(seed=0)
+    for i in range(10):
+        _, _, terminated, truncated, _ = env.step(np.zeros(12))
+        assert not terminated
+        assert truncated == (i == 9)
+
+
+@pytest.mark.parametrize(
+    ("options", "message"),
+    [
+        ({"terrian": "flat"}, "option 'terrian' is unknown; allowed: terrain, level"),
+        ({"terrain": "ice"}, "terrain 'ice' is unknown; allowed: course, flat"),
+        ({"level": 12}, r"level 12 is out of range; allowed: None or an integer 0\.\.9"),
+        ({"goal_sampling": "box"}, "goal_sampling 'box' is unknown"),
+        ({"episode_length_s": -1.0}, "episode_length_s -1.0 is out of range"),
+        ({"exteroception": "camera"}, "exteroception 'camera' is unknown; allowed: rings, grid"),
+        ({"domain_randomization": "yes"}, "domain_randomization 'yes' is invalid"),
+    ],
+)
+def test_bad_options_raise_one_clear_error(options, message):
+    with pytest.raises(ValueError, match=message):
+        gym.make("tawbc/B2Z1-v0", **options)
+
+
+def test_bad_actions_raise_before_the_simulator(flat_env):
+    env = flat_env
+    env.reset(seed=0)
+    t, qpos = env.data.time, env.data.qpos.copy()
+    for action, message in ((np.zeros(11), r"shape \(12,\)"), (np.full(12, np.nan), "NaN"), (np.full(12, np.inf), "NaN or inf")):
+        with pytest.raises(ValueError, match=message):
+            env.step(action)
+    assert env.data.time == t
+    np.testing.assert_array_equal(env.data.qpos, qpos)
+    with pytest.raises(ValueError, match="reset options"):
+        env.reset(options={"tile": 3})
+
+
+@pytest.mark.parametrize("terrain", TERRAIN_TYPES)
+@pytest.mark.parametrize("goal_sampling", GOAL_MODES)
+def test_smoke_every_terrain_and_goal_mode(terrain, goal_sampling):
+    exteroception = "grid" if goal_sampling == "base" else "rings"
+    env = B2Z1Env(EnvConfig(terrain=terrain, level=7, goal_sampling=goal_sampling, exteroception=exteroception))
+    obs, _ = env.reset(seed=5)
+    assert env.observation_space.contains(obs)
+    rng = np.random.default_rng(1)
+    for _ in range(25):
+        obs, reward, terminated, truncated, info = env.step(rng.uniform(-0.2, 0.2, 12))
+        assert env.observation_space.contains(obs) and np.isfinite(reward)
+        assert not info["numerical_instability"]
+        if terminated or truncated:
+            break
+    assert obs["extero"].shape == ((200,) if exteroception == "grid" else (4, 50))
