@@ -85,6 +85,12 @@ def dls_targets_kernel(jacp, jacr, dof_adr, ee_pos, ee_rot, goal_pos, goal_rot, 
     return np.minimum(np.maximum(q + dq, lo), hi)
 
 
+@numba.njit(cache=True)
+def _feed_forward(qfrc_bias, qfrc_applied, dof_adr, limit):
+    for j in range(dof_adr.size):
+        qfrc_applied[dof_adr[j]] = min(max(qfrc_bias[dof_adr[j]], -limit[j]), limit[j])
+
+
 class ArmKinematics:
     """DLS IK and FK of the Z1 on a compiled B2Z1 model."""
 
@@ -131,7 +137,7 @@ class ArmKinematics:
         They are joint torques, internal to the robot: the arm's weight still rests on the
         trunk. Taken from ``qfrc_bias`` of the last forward pass and clipped to the limits.
         """
-        data.qfrc_applied[self.dof_adr] = np.clip(data.qfrc_bias[self.dof_adr], -self.torque_limit, self.torque_limit)
+        _feed_forward(data.qfrc_bias, data.qfrc_applied, self.dof_adr, self.torque_limit)
 
     def fk_in_base(self, q_arm: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """End-effector position and rotation in the base frame for arm angles ``q_arm``."""

@@ -258,7 +258,7 @@ class B2Z1Env(gym.Env):
         mujoco.mj_step(m, d, nstep=SETTLE_STEPS)
         d.time = 0.0
         self._good_state = (d.qpos.copy(), d.qvel.copy(), d.time)
-        self._refresh_kinematics()
+        mujoco.mj_forward(m, d)
 
         self.steps = 0
         self.clock = GaitClock()
@@ -285,7 +285,7 @@ class B2Z1Env(gym.Env):
         _set_leg_targets(v.ctrl, a, R.DEFAULT_LEG_Q, self.config.action_scale, self._leg_lo, self._leg_hi)
         v.ctrl[12:18] = self.arm.dls_targets(d, self.goal_pos_w, self.goal_rot_w)
         self.arm.hold_against_gravity(d)
-        mujoco.mj_step(m, d, nstep=SUBSTEPS)
+        self._physics()
         unstable = not _state_ok(v.qpos, v.qvel, BLOWUP_VELOCITY)
         if unstable:  # keep the caller's arrays finite: back to the end of the last good step
             v.qpos[:], v.qvel[:], d.time = self._good_state
@@ -293,7 +293,6 @@ class B2Z1Env(gym.Env):
             mujoco.mj_forward(m, d)
         else:
             self._good_state = (v.qpos.copy(), v.qvel.copy(), d.time)
-        self._refresh_kinematics()
 
         self.steps += 1
         self._actions = (a, self._actions[0], self._actions[1])
@@ -317,11 +316,20 @@ class B2Z1Env(gym.Env):
         return self._observation(), float(self.reward_terms @ WEIGHT_VECTOR), terminated, truncated, info
 
     # ------------------------------------------------------------------ internals
-    def _refresh_kinematics(self) -> None:
-        # mj_step leaves positions computed for the state before its last integration;
-        # bring body and site poses (and the Jacobian's com quantities) to the current qpos
-        mujoco.mj_kinematics(self.model, self.data)
-        mujoco.mj_comPos(self.model, self.data)
+    def _physics(self) -> None:
+        """SUBSTEPS physics steps, split so that a control step ends after mj_step1.
+
+        mj_step leaves poses, Jacobians and bias forces computed for the state before its
+        last integration. Ending on mj_step1 (position and velocity stages of the current
+        state) and starting the next control step with mj_step2 (acceleration and
+        integration, with the new controls) runs exactly SUBSTEPS steps and leaves
+        everything the observation, the IK and the feed-forward read current. After editing
+        ``data`` by hand, call ``mujoco.mj_forward`` before the next step.
+        """
+        m, d = self.model, self.data
+        mujoco.mj_step2(m, d)
+        mujoco.mj_step(m, d, nstep=SUBSTEPS - 1)
+        mujoco.mj_step1(m, d)
 
     def _sense(self) -> None:
         """Base state, contacts, FCP and exteroception from the current MuJoCo data."""
@@ -442,8 +450,11 @@ class B2Z1Env(gym.Env):
         return terms
 
     def _info(self, unstable: bool) -> dict:
+        params = self.physics_params
         return {
-            **self.physics_params,
+            "friction": params["friction"],
+            "payload": params["payload"],
+            "motor_strength": params["motor_strength"],
             "base_lin_vel": self._views.qvel[:3].copy(),  # world frame
             "contact_forces": self.foot_force,
             "terrain_type": self.terrain_type,
