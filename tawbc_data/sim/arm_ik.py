@@ -86,7 +86,7 @@ def dls_targets_kernel(jacp, jacr, dof_adr, ee_pos, ee_rot, goal_pos, goal_rot, 
 
 
 @numba.njit(cache=True)
-def _feed_forward(qfrc_bias, qfrc_applied, dof_adr, limit):
+def feed_forward(qfrc_bias, qfrc_applied, dof_adr, limit):
     for j in range(dof_adr.size):
         qfrc_applied[dof_adr[j]] = min(max(qfrc_bias[dof_adr[j]], -limit[j]), limit[j])
 
@@ -102,7 +102,7 @@ class ArmKinematics:
         self.dof_adr = model.jnt_dofadr[joints]
         self.lo, self.hi = model.jnt_range[joints].T.copy()
         self.torque_limit = np.array([R.TORQUE_LIMIT[j] for j in R.ARM_JOINTS])
-        self._jacp, self._jacr = np.zeros((3, model.nv)), np.zeros((3, model.nv))
+        self.jacp, self.jacr = np.zeros((3, model.nv)), np.zeros((3, model.nv))
         self._scratch = mujoco.MjData(model)
         self._scratch.qpos[:] = model.qpos0
 
@@ -113,10 +113,10 @@ class ArmKinematics:
         self, data: mujoco.MjData, goal_pos: np.ndarray, goal_rot: np.ndarray, damping: float = IK_DAMPING
     ) -> np.ndarray:
         """Arm joint targets for one control step (needs kinematics and com positions of ``data``)."""
-        mujoco.mj_jacSite(self.model, data, self._jacp, self._jacr, self.ee_site)
+        mujoco.mj_jacSite(self.model, data, self.jacp, self.jacr, self.ee_site)
         return dls_targets_kernel(
-            self._jacp,
-            self._jacr,
+            self.jacp,
+            self.jacr,
             self.dof_adr,
             data.site_xpos[self.ee_site],
             data.site_xmat[self.ee_site].reshape(3, 3),
@@ -137,7 +137,7 @@ class ArmKinematics:
         They are joint torques, internal to the robot: the arm's weight still rests on the
         trunk. Taken from ``qfrc_bias`` of the last forward pass and clipped to the limits.
         """
-        _feed_forward(data.qfrc_bias, data.qfrc_applied, self.dof_adr, self.torque_limit)
+        feed_forward(data.qfrc_bias, data.qfrc_applied, self.dof_adr, self.torque_limit)
 
     def fk_in_base(self, q_arm: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """End-effector position and rotation in the base frame for arm angles ``q_arm``."""

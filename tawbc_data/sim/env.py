@@ -26,7 +26,7 @@ import numba
 import numpy as np
 
 from tawbc_data.sim import robot as R
-from tawbc_data.sim.arm_ik import ArmKinematics
+from tawbc_data.sim.arm_ik import IK_DAMPING, IK_MAX_STEP, ArmKinematics, dls_targets_kernel, feed_forward
 from tawbc_data.sim.commands import (
     BASE_COMMAND_INTERVAL,
     EE_GOAL_INTERVAL,
@@ -125,14 +125,31 @@ class _Views:
     ctrl: np.ndarray
     sensordata: np.ndarray
     site_xpos: np.ndarray
+    site_xmat: np.ndarray
     trunk_xmat: np.ndarray
     actuator_force: np.ndarray  # legs
+    qfrc_bias: np.ndarray
+    qfrc_applied: np.ndarray
 
 
 @numba.njit(cache=True)
-def _set_leg_targets(ctrl, action, default, scale, lo, hi):
+def _apply_controls(
+    action, default, scale, leg_lo, leg_hi, ctrl, jacp, jacr, dof_adr, ee_pos, ee_rot, goal_pos, goal_rot, qpos, qpos_adr,
+    arm_lo, arm_hi, qfrc_bias, qfrc_applied, torque_limit,
+):  # fmt: skip
+    """Everything that goes into the simulator for one control step, in one compiled call:
+    leg targets (default stance + scale * action, clipped), arm targets by DLS IK, and the
+    arm's feed-forward torques. Returns False, writing nothing, for a non-finite action."""
+    for x in action:
+        if not np.isfinite(x):
+            return False
     for i in range(action.size):
-        ctrl[i] = min(max(default[i] + scale * action[i], lo[i]), hi[i])
+        ctrl[i] = min(max(default[i] + scale * action[i], leg_lo[i]), leg_hi[i])
+    ctrl[12:18] = dls_targets_kernel(
+        jacp, jacr, dof_adr, ee_pos, ee_rot, goal_pos, goal_rot, qpos, qpos_adr, arm_lo, arm_hi, IK_DAMPING, IK_MAX_STEP
+    )
+    feed_forward(qfrc_bias, qfrc_applied, dof_adr, torque_limit)
+    return True
 
 
 @numba.njit(cache=True)
@@ -163,7 +180,16 @@ class B2Z1Env(gym.Env):
         # views into MjData (stable for its lifetime): attribute access on MjData builds a
         # new array object each time, which the step path would pay dozens of times
         self._views = _Views(
-            d.qpos, d.qvel, d.ctrl, d.sensordata, d.site_xpos, d.xmat[self._trunk], d.actuator_force[: len(R.LEG_JOINTS)]
+            d.qpos,
+            d.qvel,
+            d.ctrl,
+            d.sensordata,
+            d.site_xpos,
+            d.site_xmat,
+            d.xmat[self._trunk],
+            d.actuator_force[: len(R.LEG_JOINTS)],
+            d.qfrc_bias,
+            d.qfrc_applied,
         )
 
         lo = np.array([R.JOINT_RANGE[R.joint_kind(j)][0] for j in R.LEG_JOINTS])
@@ -279,12 +305,31 @@ class B2Z1Env(gym.Env):
         a = np.array(action, dtype=np.float64)
         if a.shape != (12,):
             raise ValueError(f"action must have shape (12,), got {a.shape}")
-        if not np.isfinite(a).all():
+        m, d, v, arm = self.model, self.data, self._views, self.arm
+        mujoco.mj_jacSite(m, d, arm.jacp, arm.jacr, arm.ee_site)
+        if not _apply_controls(
+            a,
+            R.DEFAULT_LEG_Q,
+            self.config.action_scale,
+            self._leg_lo,
+            self._leg_hi,
+            v.ctrl,
+            arm.jacp,
+            arm.jacr,
+            arm.dof_adr,
+            v.site_xpos[arm.ee_site],
+            v.site_xmat[arm.ee_site].reshape(3, 3),
+            self.goal_pos_w,
+            self.goal_rot_w,
+            v.qpos,
+            arm.qpos_adr,
+            arm.lo,
+            arm.hi,
+            v.qfrc_bias,
+            v.qfrc_applied,
+            arm.torque_limit,
+        ):
             raise ValueError("action contains NaN or inf")
-        m, d, v = self.model, self.data, self._views
-        _set_leg_targets(v.ctrl, a, R.DEFAULT_LEG_Q, self.config.action_scale, self._leg_lo, self._leg_hi)
-        v.ctrl[12:18] = self.arm.dls_targets(d, self.goal_pos_w, self.goal_rot_w)
-        self.arm.hold_against_gravity(d)
         self._physics()
         unstable = not _state_ok(v.qpos, v.qvel, BLOWUP_VELOCITY)
         if unstable:  # keep the caller's arrays finite: back to the end of the last good step
