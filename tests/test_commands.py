@@ -49,6 +49,21 @@ def test_fcp_goals_are_spherical_around_the_centre_of_s():
     assert C.SPHERE_CENTRE_IN_G[2] == pytest.approx(NOMINAL_HEIGHT + 0.085 + 0.1035)
 
 
+def test_sampling_frame_s_is_g_translated_by_p_c():
+    n = np.array([0.2, -0.1, 1.0]) / np.linalg.norm([0.2, -0.1, 1.0])
+    base_pos, base_rot = np.array([1.0, 2.0, 0.6]), mat_from_rpy(0.1, 0.3, -0.7)
+    g_pos, g_rot = ground_frame(n, -0.05, base_pos, base_rot)
+    s_pos, s_rot = C.sampling_frame(g_pos, g_rot)
+    np.testing.assert_allclose(s_rot, g_rot)
+    np.testing.assert_allclose(g_rot.T @ (s_pos - g_pos), C.SPHERE_CENTRE_IN_G, atol=1e-12)
+    assert (s_pos - g_pos) @ n == pytest.approx(C.SPHERE_CENTRE_IN_G[2])  # p_c's height is along n_f
+    # a goal drawn in S is the same point as its position in G minus p_c
+    sampler = _sampler("fcp")
+    goal = sampler.sample(np.random.default_rng(0), g_pos, g_rot, base_pos, base_rot, base_pos, base_rot)
+    in_s = s_rot.T @ (g_pos + g_rot @ goal.end_pos - s_pos)
+    assert 0.4 - 1e-9 <= np.linalg.norm(in_s) <= 0.8 + 1e-9
+
+
 def test_interpolation_moves_from_the_current_pose_to_the_goal():
     start_rot, end_rot = mat_from_rpy(0.0, 0.0, 0.0), mat_from_rpy(0.0, 0.0, 1.0)
 

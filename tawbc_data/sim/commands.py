@@ -54,6 +54,11 @@ WRIST_TO_EE = R.EE_OFFSET_FROM_JOINT6
 ARM_MOUNT = np.array(R.ARM_MOUNT, dtype=np.float64)
 
 
+def sampling_frame(g_pos: np.ndarray, g_rot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Frame S: G's orientation, origin translated by p_c expressed in G (eq. (4) and text)."""
+    return g_pos + g_rot @ SPHERE_CENTRE_IN_G, g_rot
+
+
 @dataclass(frozen=True)
 class BaseCommand:
     v_x: float = 0.0
