@@ -1,0 +1,125 @@
+"""The paper's evaluation metrics ("Evaluation Metrics", section Experiments), from logged frames.
+
+Definitions, as the paper states them, made precise where it is loose:
+
+- E_v: mean over frames of |v_xy - (v_cmd, 0)|, base velocity in the heading frame (m/s).
+- E_yaw: mean |w_z - w_cmd| (rad/s).
+- E_eep: mean distance between the commanded and the actual EE position (m).
+- E_eeo: mean geodesic angle between the commanded and the actual EE orientation (rad).
+- V_w^s, V_w^w: volume of the convex hull of the reachable targets among those tried,
+  reachable = E_eep <= 0.03 m and E_eeo <= 0.2 rad without collision (m^3).
+- r_c: unexpected contact rate, in %: the share of foot contact phases (a foot touching
+  the terrain without a break) that contain a horizontal impact (the contact force more
+  horizontal than vertical) or a slip (the foot sliding faster than 0.15 m/s for three
+  frames in a row once the first frame of the touchdown has passed).
+- pitch range: max - min of the base pitch over an episode (rad).
+- success: the share of episodes that end without a fall.
+- l_ter: the highest level such that it and every level below it have success > 95 % and
+  E_v <= 0.1 m/s; -1 when level 0 already fails (the paper's range is 0..9).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping
+
+import numpy as np
+
+REACH_POS_TOL = 0.03  # m
+REACH_ROT_TOL = 0.2  # rad
+TRAVERSE_SUCCESS = 0.95
+TRAVERSE_E_V = 0.1  # m/s
+TOUCH_FORCE = 5.0  # N: below this a foot does not touch the terrain
+HORIZONTAL_IMPACT_RATIO = 1.0  # |F_xy| > this x |F_z|: a horizontal impact
+SLIP_SPEED = 0.15  # m/s
+SLIP_FRAMES = 3
+
+
+def velocity_errors(lin_vel_heading: np.ndarray, yaw_rate: np.ndarray, command: np.ndarray) -> tuple[float, float]:
+    """(E_v, E_yaw) from (T, 2) heading-frame velocities, (T,) yaw rates and (T, 2) commands."""
+    lin_vel_heading, yaw_rate, command = (np.asarray(a, dtype=np.float64) for a in (lin_vel_heading, yaw_rate, command))
+    e_v = np.hypot(lin_vel_heading[:, 0] - command[:, 0], lin_vel_heading[:, 1])
+    return float(e_v.mean()), float(np.abs(yaw_rate - command[:, 1]).mean())
+
+
+def geodesic_angles(q1: np.ndarray, q2: np.ndarray) -> np.ndarray:
+    """Rotation angles between unit quaternions (..., 4) (w, x, y, z), in [0, pi]."""
+    dot = np.abs(np.sum(np.asarray(q1) * np.asarray(q2), axis=-1))
+    return 2.0 * np.arccos(np.clip(dot, 0.0, 1.0))
+
+
+def ee_errors(ee_pos, ee_quat, goal_pos, goal_quat) -> tuple[float, float]:
+    """(E_eep, E_eeo): mean position distance and mean geodesic angle over frames."""
+    e_p = np.linalg.norm(np.asarray(ee_pos) - np.asarray(goal_pos), axis=-1)
+    return float(e_p.mean()), float(geodesic_angles(ee_quat, goal_quat).mean())
+
+
+def pitch_range(pitch: np.ndarray) -> float:
+    pitch = np.asarray(pitch)
+    return float(pitch.max() - pitch.min())
+
+
+def convex_hull_volume(points: np.ndarray) -> float:
+    """Volume of the convex hull of (N, 3) points; 0 for fewer than 4 or coplanar points."""
+    from scipy.spatial import ConvexHull, QhullError
+
+    points = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+    if len(points) < 4:
+        return 0.0
+    try:
+        return float(ConvexHull(points).volume)
+    except QhullError:  # all points on a plane or a line
+        return 0.0
+
+
+def reachable(pos_error: np.ndarray, rot_error: np.ndarray, collided: np.ndarray) -> np.ndarray:
+    return (np.asarray(pos_error) <= REACH_POS_TOL) & (np.asarray(rot_error) <= REACH_ROT_TOL) & ~np.asarray(collided, bool)
+
+
+def workspace_volume(targets: np.ndarray, pos_error: np.ndarray, rot_error: np.ndarray, collided: np.ndarray) -> float:
+    """V_w: the hull volume of the targets (N, 3) that were reached."""
+    return convex_hull_volume(np.asarray(targets)[reachable(pos_error, rot_error, collided)])
+
+
+def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
+    """[start, end) of each run of True in a 1-D boolean array."""
+    padded = np.concatenate([[False], mask, [False]])
+    edges = np.flatnonzero(padded[1:] != padded[:-1])
+    return list(zip(edges[::2], edges[1::2], strict=True))
+
+
+def contact_phases(foot_force: np.ndarray, foot_vel: np.ndarray) -> tuple[int, int]:
+    """(unexpected, total) contact phases over (T, 4, 3) foot forces and velocities (world)."""
+    force, vel = np.asarray(foot_force, float), np.asarray(foot_vel, float)
+    touching = np.linalg.norm(force, axis=-1) > TOUCH_FORCE
+    horizontal = np.hypot(force[..., 0], force[..., 1])
+    impact = touching & (horizontal > HORIZONTAL_IMPACT_RATIO * np.abs(force[..., 2]))
+    sliding = touching & (np.hypot(vel[..., 0], vel[..., 1]) > SLIP_SPEED)
+    unexpected = total = 0
+    for k in range(force.shape[1]):
+        for start, end in _runs(touching[:, k]):
+            total += 1
+            slip_run = max((e - s for s, e in _runs(sliding[start + 1 : end, k])), default=0)
+            unexpected += bool(impact[start:end, k].any() or slip_run >= SLIP_FRAMES)
+    return unexpected, total
+
+
+def contact_rate(foot_force: np.ndarray, foot_vel: np.ndarray) -> float:
+    """r_c in % (0 when no foot ever touched)."""
+    unexpected, total = contact_phases(foot_force, foot_vel)
+    return 100.0 * unexpected / total if total else 0.0
+
+
+def success_rate(fell: Iterable[bool]) -> float:
+    fell = np.asarray(list(fell), dtype=bool)
+    return float(1.0 - fell.mean()) if fell.size else float("nan")
+
+
+def terrain_level(per_level: Mapping[int, tuple[float, float]]) -> int:
+    """l_ter from {level: (success rate, E_v)}: the highest level passing with all below it."""
+    best = -1
+    for level in sorted(per_level):
+        success, e_v = per_level[level]
+        if level != best + 1 or not (success > TRAVERSE_SUCCESS and e_v <= TRAVERSE_E_V):
+            break
+        best = level
+    return best

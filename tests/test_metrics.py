@@ -1,0 +1,81 @@
+"""The paper's metrics on synthetic logs with known answers."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from tawbc_data import metrics as M
+from tawbc_data.sim.rotations import mat_from_rpy, quat_from_mat
+
+
+def test_velocity_errors():
+    vel = np.array([[0.5, 0.0], [0.4, 0.3], [0.0, 0.0]])
+    cmd = np.array([[0.5, 0.1], [0.4, 0.0], [-0.2, 0.0]])
+    yaw = np.array([0.1, 0.2, -0.3])
+    e_v, e_yaw = M.velocity_errors(vel, yaw, cmd)
+    assert e_v == pytest.approx((0.0 + 0.3 + 0.2) / 3)
+    assert e_yaw == pytest.approx((0.0 + 0.2 + 0.3) / 3)
+
+
+def test_ee_errors_use_distance_and_geodesic_angle():
+    goal_q = np.array([quat_from_mat(np.eye(3))] * 2)
+    ee_q = np.array([quat_from_mat(mat_from_rpy(0.3, 0, 0)), -quat_from_mat(mat_from_rpy(0, 0, -0.5))])  # sign-free
+    e_p, e_o = M.ee_errors(np.array([[0.0, 0.0, 0.1], [0.3, 0.4, 0.0]]), ee_q, np.zeros((2, 3)), goal_q)
+    assert e_p == pytest.approx((0.1 + 0.5) / 2)
+    assert e_o == pytest.approx((0.3 + 0.5) / 2)
+
+
+def test_hull_volume_of_known_shapes():
+    rng = np.random.default_rng(0)
+    cube = np.array([[x, y, z] for x in (0, 2) for y in (0, 2) for z in (0, 2)], dtype=float)
+    inside = rng.uniform(0.1, 1.9, (200, 3))
+    assert M.convex_hull_volume(np.vstack([cube, inside])) == pytest.approx(8.0)
+    tetra = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], dtype=float)
+    assert M.convex_hull_volume(tetra) == pytest.approx(1 / 6)
+    assert M.convex_hull_volume(tetra[:3]) == 0.0
+    assert M.convex_hull_volume(np.c_[rng.uniform(size=(50, 2)), np.zeros(50)]) == 0.0  # coplanar
+
+
+def test_workspace_volume_counts_only_reached_targets():
+    cube = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], dtype=float)
+    targets = np.vstack([cube, [[5.0, 5.0, 5.0], [6.0, 0.0, 0.0], [0.0, 7.0, 0.0]]])
+    pos_err = np.r_[np.full(8, 0.01), 0.031, 0.0, 0.0]  # beyond 3 cm
+    rot_err = np.r_[np.full(8, 0.1), 0.0, 0.25, 0.0]  # beyond 0.2 rad
+    collided = np.r_[np.zeros(10, bool), True]
+    assert M.workspace_volume(targets, pos_err, rot_err, collided) == pytest.approx(1.0)
+
+
+def test_contact_rate_of_a_scripted_contact_sequence():
+    t = 20
+    force = np.zeros((t, 4, 3))
+    vel = np.zeros((t, 4, 3))
+    down = np.array([0.0, 0.0, 200.0])
+    # FL: two clean stance phases
+    force[0:5, 0] = down
+    force[8:14, 0] = down
+    # FR: one phase with a horizontal impact (a riser hit) at its start
+    force[2:9, 1] = down
+    force[2, 1] = [150.0, 0.0, 40.0]
+    # RL: one phase sliding for 3 frames after touchdown (a slip), one clean
+    force[0:10, 2] = down
+    vel[3:6, 2] = [0.3, 0.0, 0.0]
+    force[12:18, 2] = down
+    # RR: a phase whose touchdown frame moves fast (landing, not a slip), then 2 sliding frames
+    force[5:15, 3] = down
+    vel[5, 3] = [0.5, 0.0, 0.0]
+    vel[8:10, 3] = [0.2, 0.0, 0.0]
+    assert M.contact_phases(force, vel) == (2, 6)
+    assert M.contact_rate(force, vel) == pytest.approx(100 * 2 / 6)
+    assert M.contact_rate(np.zeros((5, 4, 3)), np.zeros((5, 4, 3))) == 0.0
+
+
+def test_success_pitch_and_terrain_level():
+    assert M.success_rate([False] * 19 + [True]) == pytest.approx(0.95)
+    assert M.pitch_range(np.array([0.1, -0.3, 0.25])) == pytest.approx(0.55)
+    passing = dict.fromkeys(range(7), (1.0, 0.05))
+    assert M.terrain_level(passing) == 6
+    # a level that fails stops the count even if a higher one passes
+    assert M.terrain_level({**passing, 3: (0.95, 0.05), 8: (1.0, 0.0)}) == 2  # 95 % is not > 95 %
+    assert M.terrain_level({0: (1.0, 0.11)}) == -1  # E_v too high
+    assert M.terrain_level({0: (1.0, 0.0), 2: (1.0, 0.0)}) == 0  # level 1 untested
