@@ -170,23 +170,10 @@ def joint_kind(joint: str) -> str:
     return joint
 
 
-def leg_fk(leg: str, q: np.ndarray) -> np.ndarray:
-    """Foot-sphere centre of ``leg`` in the base frame for joint angles (hip, thigh, calf)."""
-    sx, sy = LEG_SIGNS[leg]
-    hip, thigh, calf = q
-    # in the thigh frame (after the hip roll): pitch chain in the x-z plane
-    x = -THIGH_LENGTH * np.sin(thigh) - CALF_LENGTH * np.sin(thigh + calf)
-    z = -THIGH_LENGTH * np.cos(thigh) - CALF_LENGTH * np.cos(thigh + calf)
-    y = sy * THIGH_OFFSET_Y
-    # hip rotation about x
-    c, s = np.cos(hip), np.sin(hip)
-    return np.array([sx * HIP_OFFSET[0] + x, sy * HIP_OFFSET[1] + c * y - s * z, s * y + c * z])
-
-
 def default_standing_height() -> float:
-    """Base height above flat ground at the default stance, by forward kinematics."""
-    q = np.array([DEFAULT_LEG_ANGLES[p] for p in LEG_PARTS])
-    return float(-leg_fk("FL", q)[2] + FOOT_RADIUS)
+    """Base height above flat ground at the default stance (hip 0), by forward kinematics."""
+    thigh, calf = DEFAULT_LEG_ANGLES["thigh"], DEFAULT_LEG_ANGLES["calf"]
+    return float(THIGH_LENGTH * np.cos(thigh) + CALF_LENGTH * np.cos(thigh + calf) + FOOT_RADIUS)
 
 
 def total_mass() -> float:
