@@ -500,8 +500,13 @@ class B2Z1Env(gym.Env):
             "friction": params["friction"],
             "payload": params["payload"],
             "motor_strength": params["motor_strength"],
+            "base_pos": self.base_pos,
+            "base_quat": self._views.qpos[3:7].copy(),
             "base_lin_vel": self._views.qvel[:3].copy(),  # world frame
+            "base_ang_vel": self._views.qvel[3:6].copy(),  # base frame
+            "foot_pos": self.foot_pos,  # world, foot-sphere centres
             "contact_forces": self.foot_force,
+            "contact": self.contact.copy(),
             "terrain_type": self.terrain_type,
             "terrain_level": self.terrain_level,
             "fcp_normal": self.fcp.normal.copy(),
@@ -512,6 +517,7 @@ class B2Z1Env(gym.Env):
             "ee_goal_pos": self.goal_pos_w,
             "ee_goal_quat": quat_from_mat(self.goal_rot_w),
             "base_command": self._base_cmd_array.copy(),
+            "gait_phase": self.clock.phase,
             "gate": self.gate,
             "reward_terms": as_dict(self.reward_terms),
             "numerical_instability": unstable,

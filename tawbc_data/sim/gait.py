@@ -11,8 +11,8 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-GAIT_PERIOD = 0.55  # s
-DUTY_FACTOR = 0.5  # share of a foot's cycle in stance
+GAIT_PERIOD = 0.6  # s
+DUTY_FACTOR = 0.58  # share of a foot's cycle in stance: brief four-foot support at each switch
 FOOT_PHASE_OFFSETS = np.array([0.0, 0.5, 0.5, 0.0])  # FL, FR, RL, RR
 
 

@@ -1,0 +1,47 @@
+"""The model-based trot that the experts build on: it walks where the env commands."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from tawbc_data.experts.trot import BodyPosture, Trot
+from tawbc_data.sim import robot as R
+from tawbc_data.sim.commands import BaseCommand
+from tawbc_data.sim.env import B2Z1Env, EnvConfig
+from tawbc_data.sim.observation import PROPRIO_SLICES
+
+
+def _walk(terrain, level, command, seed, seconds=5.0, blind=False):
+    env = B2Z1Env(EnvConfig(terrain=terrain, level=level, base_command_interval_s=3600.0, episode_length_s=seconds))
+    obs, info = env.reset(seed=seed)
+    env._set_base_command(BaseCommand(*command))
+    trot = Trot(None if blind else env.course.height)
+    e_v, e_yaw, fell = [], [], False
+    for t in range(int(seconds / 0.02)):
+        q = obs["proprio"][PROPRIO_SLICES["q"]][:12].astype(np.float64)
+        target = trot.targets(info, np.array(command), info["gait_phase"], BodyPosture(), q)
+        obs, _, terminated, truncated, info = env.step((target - R.DEFAULT_LEG_Q) / env.config.action_scale)
+        if t >= 50:  # after the first second
+            c, s = np.cos(env.yaw), np.sin(env.yaw)
+            v = info["base_lin_vel"]
+            e_v.append(np.hypot(c * v[0] + s * v[1] - command[0], -s * v[0] + c * v[1]))
+            e_yaw.append(abs(env.base_rot[2] @ info["base_ang_vel"] - command[1]))
+        if terminated or truncated:
+            fell = bool(terminated)
+            break
+    return fell, float(np.mean(e_v)), float(np.mean(e_yaw))
+
+
+@pytest.mark.parametrize("command", [(0.0, 0.0), (0.6, 0.0), (-0.5, 0.0), (0.0, 0.6), (0.4, -0.4)])
+def test_trots_on_flat_ground_at_the_commanded_velocity(command):
+    for seed in (0, 1):  # random payload, friction and motor strength
+        fell, e_v, e_yaw = _walk("flat", 5, command, seed)
+        assert not fell
+        assert e_v < 0.08 and e_yaw < 0.1, (command, seed, e_v, e_yaw)
+
+
+def test_climbs_and_descends_low_stairs():
+    for terrain in ("stairs_up", "stairs_down"):
+        fell, e_v, _ = _walk(terrain, 3, (0.4, 0.0), seed=0)
+        assert not fell and e_v < 0.15, (terrain, e_v)
