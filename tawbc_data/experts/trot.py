@@ -60,8 +60,10 @@ class TrotParams:
     yaw_slack: float = 0.05  # rad: the heading reference stays this close to the base
     reach_down: float = 0.02  # m per step a late stance foot is pushed down
     edge_margin: float = 0.07  # m: footholds keep this far from a height step (terrain known)
-    terrain_pitch: float = 0.7  # share of the ground plane's pitch (along the heading) the base follows
+    terrain_pitch: float = 0.4  # share of the ground plane's pitch (along the heading) the base follows
     path_samples: int = 8  # terrain samples along a swing path for its apex
+    restep: float = 0.08  # m: standing, a foot this far from its nominal place makes the legs step in place
+    set_down_under_foot: bool = True  # the last third of a swing aims at the ground under the foot itself
 
 
 @dataclass
@@ -117,6 +119,9 @@ class Trot:
         vel_w, feet_w = priv["base_lin_vel"], priv["foot_pos"]
         standing = command[0] == 0.0 and command[1] == 0.0
         foot_phase = (phase + FOOT_PHASE_OFFSETS) % 1.0
+        offsets = (feet_w - base_pos) @ base_rot - FOOT_LINE  # feet away from their nominal places
+        if standing and np.hypot(offsets[:, 0], offsets[:, 1]).max() > p.restep:
+            standing = False  # step in place to put the feet back under the body
         stance = np.ones(4, dtype=bool) if standing else foot_phase < DUTY_FACTOR
         self._update_memory(feet_w, stance, priv["contact"])
 
@@ -134,6 +139,9 @@ class Trot:
         self._ref[2] = yaw + yaw_err
 
         # desired base frame
+        if standing:  # over the feet: where the stance would put them at their nominal places
+            centre = self._touchdown[:, :2].mean(axis=0) - base_rot[:2, :2] @ FOOT_LINE[:, :2].mean(axis=0)
+            self._ref[:2] = base_pos[:2] + np.clip(centre - base_pos[:2], -p.xy_slack, p.xy_slack)
         lead = base_pos[:2] + v_cmd_w * p.lead_time + p.ref_gain * (self._ref[:2] - base_pos[:2])
         lead -= p.vel_damping * (vel_w[:2] - v_cmd_w)
         push = lead - base_pos[:2]
@@ -156,7 +164,9 @@ class Trot:
         targets_w[late, 2] -= p.reach_down
         swing = np.flatnonzero(~stance)
         if swing.size:
-            targets_w[swing] = self._swing_targets(swing, foot_phase[swing], base_pos, yaw, vel_w, v_cmd_w, command[1])
+            targets_w[swing] = self._swing_targets(
+                swing, foot_phase[swing], base_pos, yaw, vel_w, v_cmd_w, command[1], feet_w[swing]
+            )
 
         # stance feet into the desired base frame, swing feet into the actual one
         targets_b = np.where(stance[:, None], (targets_w - des_pos) @ des_rot, (targets_w - base_pos) @ base_rot)
@@ -169,7 +179,7 @@ class Trot:
             q[stance] += tau[stance] / LEG_KP
         return np.clip(q.ravel(), LEG_LO, LEG_HI)
 
-    def _swing_targets(self, swing, foot_phase, base_pos, yaw, vel_w, v_cmd_w, yaw_cmd) -> np.ndarray:
+    def _swing_targets(self, swing, foot_phase, base_pos, yaw, vel_w, v_cmd_w, yaw_cmd, feet_now) -> np.ndarray:
         p = self.params
         progress = (foot_phase - DUTY_FACTOR) / (1 - DUTY_FACTOR)
         remaining = (1 - progress) * SWING_TIME
@@ -194,6 +204,9 @@ class Trot:
         # lift, move, set down: horizontal motion between 15 % and 85 % of the swing
         w = _smoothstep((progress - 0.15) / 0.7)
         xy = start[:, :2] + w[:, None] * (foothold - start[:, :2])
+        if self.height_fn is not None and p.set_down_under_foot:  # the ground under the foot itself
+            under = np.asarray(self.height_fn(feet_now[:, 0], feet_now[:, 1]))
+            ground_td = np.where(progress > 0.65, under, ground_td)
         z_td = ground_td + R.FOOT_RADIUS
         up = _smoothstep(progress / 0.35)
         down = _smoothstep((progress - 0.65) / 0.35)
