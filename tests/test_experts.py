@@ -49,7 +49,7 @@ def test_an_expert_labels_states_another_policy_drives():
         if t >= 100:
             label_late, _ = late.act(batch, [info])
             gaps.append(np.abs(label_late - label_early).max())
-        obs, _, terminated, truncated, info = env.step(drive[0] + rng.normal(0, 0.1, 12))
+        obs, _, terminated, _truncated, info = env.step(drive[0] + rng.normal(0, 0.1, 12))
         assert not terminated
     # a fresh memory labels differently at first; within 1.5 s the labels agree to 0.1 action
     # units (0.025 rad), what is left being the pose references' slack
