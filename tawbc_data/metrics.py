@@ -15,7 +15,8 @@ Definitions, as the paper states them, made precise where it is loose:
 - pitch range: max - min of the base pitch over an episode (rad).
 - success: the share of episodes that end without a fall.
 - l_ter: the highest level such that it and every level below it have success > 95 % and
-  E_v <= 0.1 m/s; -1 when level 0 already fails (the paper's range is 0..9).
+  E_v <= 0.1 m/s; -1 when level 0 already fails (the paper's range is 0..9). A run that
+  starts above level 0 counts from its lowest level.
 """
 
 from __future__ import annotations
@@ -115,8 +116,9 @@ def success_rate(fell: Iterable[bool]) -> float:
 
 
 def terrain_level(per_level: Mapping[int, tuple[float, float]]) -> int:
-    """l_ter from {level: (success rate, E_v)}: the highest level passing with all below it."""
-    best = -1
+    """l_ter from {level: (success rate, E_v)}: the highest level passing with all the
+    evaluated levels below it (counted from the lowest one evaluated, normally 0)."""
+    best = min(per_level) - 1
     for level in sorted(per_level):
         success, e_v = per_level[level]
         if level != best + 1 or not (success > TRAVERSE_SUCCESS and e_v <= TRAVERSE_E_V):

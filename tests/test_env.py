@@ -120,13 +120,13 @@ def test_domain_randomisation_is_seeded_and_can_be_switched_off():
 def test_gate_is_one_on_quasi_level_ground_or_when_standing():
     env = B2Z1Env(terrain="stairs_up", level=5, domain_randomization=False)
     env.reset(seed=0)
-    env._set_base_command(BaseCommand(0.5, 0.0))
+    env.set_base_command(BaseCommand(0.5, 0.0))
     assert env.gate == 0
-    env._set_base_command(BaseCommand())
+    env.set_base_command(BaseCommand())
     assert env.gate == 1
     flat = B2Z1Env(terrain="flat", domain_randomization=False)
     flat.reset(seed=0)
-    flat._set_base_command(BaseCommand(0.5, 0.2))
+    flat.set_base_command(BaseCommand(0.5, 0.2))
     assert flat.gate == 1
 
 

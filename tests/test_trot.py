@@ -15,7 +15,7 @@ from tawbc_data.sim.observation import PROPRIO_SLICES
 def _walk(terrain, level, command, seed, seconds=5.0, blind=False):
     env = B2Z1Env(EnvConfig(terrain=terrain, level=level, base_command_interval_s=3600.0, episode_length_s=seconds))
     obs, info = env.reset(seed=seed)
-    env._set_base_command(BaseCommand(*command))
+    env.set_base_command(BaseCommand(*command))
     trot = Trot(None if blind else env.course.height)
     e_v, e_yaw, fell = [], [], False
     for t in range(int(seconds / 0.02)):

@@ -87,19 +87,24 @@ class EEGoal:
     start_quat: np.ndarray
     end_pos: np.ndarray
     end_quat: np.ndarray
-    duration: float
+    duration: float  # of the interpolation
     elapsed: float = 0.0
+    hold: float = 0.0  # s the goal is held after the interpolation (reach tests)
 
     def advance(self, dt: float) -> None:
-        self.elapsed = min(self.elapsed + dt, self.duration)
+        self.elapsed = min(self.elapsed + dt, self.duration + self.hold)
 
     @property
     def done(self) -> bool:
-        return self.elapsed >= self.duration - 1e-9
+        return self.elapsed >= self.duration + self.hold - 1e-9
+
+    @property
+    def progress(self) -> float:
+        return min(self.elapsed / self.duration, 1.0)
 
     def pose(self) -> tuple[np.ndarray, np.ndarray]:
         """Commanded (position, rotation matrix) in the goal's frame now."""
-        return interpolate_pose(self.start_pos, self.start_quat, self.end_pos, self.end_quat, self.elapsed / self.duration)
+        return interpolate_pose(self.start_pos, self.start_quat, self.end_pos, self.end_quat, self.progress)
 
     def command(self, frame_pos, frame_rot, base_pos, base_rot):
         """The command now: (position, rotation) in the world, and the 6-D pose in the
@@ -109,7 +114,7 @@ class EEGoal:
             self.start_quat,
             self.end_pos,
             self.end_quat,
-            self.elapsed / self.duration,
+            self.progress,
             frame_pos,
             frame_rot,
             base_pos,

@@ -294,7 +294,7 @@ class B2Z1Env(gym.Env):
         self._foot_prev = foot_pos.copy()
         self.fcp = FootContactPlane(foot_pos - np.array([0.0, 0.0, R.FOOT_RADIUS]))
         self._base_timer = 0.0
-        self._set_base_command(sample_base_command(rng))
+        self.set_base_command(sample_base_command(rng))
         self._sense()
         self._new_goal()
         self._sense_goal()
@@ -345,7 +345,7 @@ class B2Z1Env(gym.Env):
         self._base_timer += CONTROL_DT
         if self._base_timer >= self.config.base_command_interval_s - 1e-9:
             self._base_timer = 0.0
-            self._set_base_command(sample_base_command(self.np_random))
+            self.set_base_command(sample_base_command(self.np_random))
         self._sense()
         self.goal.advance(CONTROL_DT)
         if self.goal.done:
@@ -416,7 +416,8 @@ class B2Z1Env(gym.Env):
         else:
             self.terrain_type, self.terrain_level = "flat", 0
 
-    def _set_base_command(self, command: BaseCommand) -> None:
+    def set_base_command(self, command: BaseCommand) -> None:
+        """Command the base now (until the env's next draw, ``base_command_interval_s`` on)."""
         self.base_command = command
         self._base_cmd_array = command.as_array()
 
@@ -424,6 +425,25 @@ class B2Z1Env(gym.Env):
         if self.goal_sampler.frame == "G":
             return self.g_pos, self.g_rot
         return self.base_pos, self.base_rot
+
+    def set_ee_goal(self, pos_world: np.ndarray, rot_world: np.ndarray, duration: float, hold: float) -> None:
+        """Command an EE goal given in the world now: expressed in the goal sampler's frame
+        (so it moves with that frame), reached over ``duration`` s from the current EE pose,
+        then held for ``hold`` s before the env draws the next one. For reach tests."""
+        from tawbc_data.sim.commands import EEGoal
+
+        frame_pos, frame_rot = self._goal_frame()
+        ee_pos, ee_rot = self.arm.ee_pose(self.data)
+        self.goal = EEGoal(
+            self.goal_sampler.frame,
+            frame_rot.T @ (ee_pos - frame_pos),
+            quat_from_mat(frame_rot.T @ ee_rot),
+            frame_rot.T @ (np.asarray(pos_world, float) - frame_pos),
+            quat_from_mat(frame_rot.T @ np.asarray(rot_world, float)),
+            duration,
+            hold=hold,
+        )
+        self._sense_goal()
 
     def _new_goal(self) -> None:
         ee_pos, ee_rot = self.arm.ee_pose(self.data)

@@ -1,0 +1,250 @@
+"""tawbc-eval: a policy's metrics on held-out seeds, laid out as the paper reports them.
+
+Protocol (the paper's "Evaluation Metrics" paragraph): per episode the base and EE
+commands follow the training distributions and run simultaneously; an episode lasts
+``--targets-per-episode`` EE goals (10 by default, T_i = 3 s each). Metrics per terrain
+type and level (E_v, E_yaw, E_eep, E_eeo, success, r_c, base pitch range) pool all
+frames and contact phases of that cell's episodes; l_ter per type follows from the
+per-level success and E_v. With ``--workspace`` the reach tests run on quasi-level
+ground: targets drawn from the FCP sphere, each commanded for 1.5 s and held 1.5 s,
+standing (V_w^s) and walking (V_w^w); a target counts as reached when, during the last
+0.5 s, E_eep <= 0.03 m and E_eeo <= 0.2 rad with no arm contact.
+
+Writes ``metrics.json`` and ``metrics.md`` into ``--out``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from tawbc_data import metrics as M
+from tawbc_data.experts import POLICY_NAMES, make_policy
+from tawbc_data.experts.protocol import batch_obs
+from tawbc_data.sim import robot as R
+from tawbc_data.sim.commands import EE_GOAL_INTERVAL, BaseCommand, sample_base_command, sampling_frame
+from tawbc_data.sim.env import B2Z1Env, EnvConfig
+from tawbc_data.sim.mjcf import CONTROL_DT
+from tawbc_data.sim.rotations import geodesic_angle, mat_from_quat, rpy_from_mat
+from tawbc_data.sim.terrain import NUM_LEVELS, TERRAIN_TYPES
+
+REACH_MOVE_S, REACH_HOLD_S, REACH_CHECK_S = 1.5, 1.5, 0.5
+
+
+@dataclass
+class EpisodeLog:
+    """What the metrics read from one episode, frame by frame."""
+
+    lin_vel_heading: list = field(default_factory=list)
+    yaw_rate: list = field(default_factory=list)
+    command: list = field(default_factory=list)
+    ee_pos: list = field(default_factory=list)
+    ee_quat: list = field(default_factory=list)
+    goal_pos: list = field(default_factory=list)
+    goal_quat: list = field(default_factory=list)
+    foot_force: list = field(default_factory=list)
+    foot_vel: list = field(default_factory=list)
+    pitch: list = field(default_factory=list)
+    fell: bool = False
+
+    def record(self, info: dict, prev_feet: np.ndarray) -> None:
+        rot = mat_from_quat(info["base_quat"])
+        yaw = np.arctan2(rot[1, 0], rot[0, 0])
+        c, s = np.cos(yaw), np.sin(yaw)
+        v = info["base_lin_vel"]
+        self.lin_vel_heading.append((c * v[0] + s * v[1], -s * v[0] + c * v[1]))
+        self.yaw_rate.append(rot[2] @ info["base_ang_vel"])
+        self.command.append(info["base_command"])
+        self.ee_pos.append(info["ee_pos"])
+        self.ee_quat.append(info["ee_quat"])
+        self.goal_pos.append(info["ee_goal_pos"])
+        self.goal_quat.append(info["ee_goal_quat"])
+        self.foot_force.append(info["contact_forces"])
+        self.foot_vel.append((info["foot_pos"] - prev_feet) / CONTROL_DT)
+        self.pitch.append(rpy_from_mat(rot)[1])
+
+
+def run_episode(env: B2Z1Env, policy, seed: int) -> EpisodeLog:
+    obs, info = env.reset(seed=seed)
+    policy.reset(1)
+    log = EpisodeLog()
+    while True:
+        mean, _ = policy.act(batch_obs([obs]), [info])
+        prev_feet = info["foot_pos"]
+        obs, _, terminated, truncated, info = env.step(mean[0])
+        log.record(info, prev_feet)
+        if terminated or truncated:
+            log.fell = bool(info["fall"] or info["numerical_instability"])
+            return log
+
+
+def cell_metrics(logs: list[EpisodeLog]) -> dict[str, float]:
+    cat = {k: np.concatenate([np.asarray(getattr(lg, k)) for lg in logs]) for k in ("lin_vel_heading", "yaw_rate", "command")}
+    e_v, e_yaw = M.velocity_errors(cat["lin_vel_heading"], cat["yaw_rate"], cat["command"])
+    e_p = np.concatenate([np.linalg.norm(np.asarray(lg.ee_pos) - np.asarray(lg.goal_pos), axis=1) for lg in logs])
+    e_o = np.concatenate([M.geodesic_angles(np.asarray(lg.ee_quat), np.asarray(lg.goal_quat)) for lg in logs])
+    unexpected = total = 0
+    for lg in logs:
+        u, t = M.contact_phases(np.asarray(lg.foot_force), np.asarray(lg.foot_vel))
+        unexpected, total = unexpected + u, total + t
+    return {
+        "E_v": e_v,
+        "E_yaw": e_yaw,
+        "E_eep": float(e_p.mean()),
+        "E_eeo": float(e_o.mean()),
+        "success": M.success_rate(lg.fell for lg in logs),
+        "r_c": 100.0 * unexpected / total if total else 0.0,
+        "pitch_range": float(np.mean([M.pitch_range(lg.pitch) for lg in logs])),
+        "episodes": len(logs),
+    }
+
+
+def _arm_geoms(model: mujoco.MjModel) -> np.ndarray:
+    bodies = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, link.name) for link in R.ARM_LINKS]
+    return np.flatnonzero(np.isin(model.geom_bodyid, bodies))
+
+
+def reach_test(policy_name: str, n_targets: int, seed: int, walking: bool, level: int = 0) -> dict[str, float]:
+    """V_w (standing or walking) on quasi-level ground from ``n_targets`` FCP-sphere targets."""
+    env = B2Z1Env(EnvConfig(terrain="flat", level=level, base_command_interval_s=3600.0, episode_length_s=3600.0))
+    policy = make_policy(policy_name, env.course)
+    arm_geoms = _arm_geoms(env.model)
+    rng = np.random.default_rng(seed)
+    steps_move, steps_hold = round(REACH_MOVE_S / CONTROL_DT), round(REACH_HOLD_S / CONTROL_DT)
+    check_from = steps_move + steps_hold - round(REACH_CHECK_S / CONTROL_DT)
+    targets, reached = [], []
+    obs, info = env.reset(seed=seed)
+    policy.reset(1)
+    for i in range(n_targets):
+        if i % 25 == 0 or info.get("fall"):  # a fresh start now and then, and after a fall
+            obs, info = env.reset(seed=seed + 1 + i)
+            policy.reset(1)
+        command = BaseCommand()
+        while walking and command.standing:
+            command = sample_base_command(rng)
+        env.set_base_command(command)
+        s_pos, s_rot = sampling_frame(env.g_pos, env.g_rot)
+        goal = env.goal_sampler.sample(rng, env.g_pos, env.g_rot, env.base_pos, env.base_rot, env.ee_pos, env.ee_rot)
+        goal_pos_w, goal_rot_w = env.g_pos + env.g_rot @ goal.end_pos, env.g_rot @ mat_from_quat(goal.end_quat)
+        env.set_ee_goal(goal_pos_w, goal_rot_w, REACH_MOVE_S, REACH_HOLD_S)
+        target_s = s_rot.T @ (goal_pos_w - s_pos)
+        hit, touched = False, False
+        for t in range(steps_move + steps_hold):
+            mean, _ = policy.act(batch_obs([obs]), [info])
+            obs, _, terminated, _, info = env.step(mean[0])
+            d = env.data
+            touched |= bool(np.isin(d.contact.geom[: d.ncon], arm_geoms).any())
+            if t >= check_from:
+                e_p = np.linalg.norm(info["ee_pos"] - info["ee_goal_pos"])
+                e_o = geodesic_angle(mat_from_quat(info["ee_quat"]), mat_from_quat(info["ee_goal_quat"]))
+                hit |= e_p <= M.REACH_POS_TOL and e_o <= M.REACH_ROT_TOL
+            if terminated:
+                break
+        targets.append(target_s)
+        reached.append(hit and not touched and not info.get("fall"))
+    reached = np.array(reached)
+    return {
+        "volume": M.convex_hull_volume(np.array(targets)[reached]),
+        "reached": int(reached.sum()),
+        "targets": n_targets,
+    }
+
+
+def _parse_levels(text: str) -> list[int]:
+    try:
+        lo, _, hi = text.partition("-")
+        levels = list(range(int(lo), int(hi or lo) + 1))
+    except ValueError:
+        raise ValueError(f"--levels {text!r} is invalid; allowed: A or A-B with 0 <= A <= B <= {NUM_LEVELS - 1}") from None
+    if not levels or levels[0] < 0 or levels[-1] >= NUM_LEVELS:
+        raise ValueError(f"--levels {text!r} is out of range; allowed: A or A-B with 0 <= A <= B <= {NUM_LEVELS - 1}")
+    return levels
+
+
+def _markdown(results: dict) -> str:
+    lines = [f"# {results['policy']}: tawbc-eval", "", f"seed {results['seed']}, {results['episodes']} episodes per cell", ""]
+    lines += ["| terrain | level | E_v (m/s) | E_yaw (rad/s) | E_eep (m) | E_eeo (rad) | success | r_c (%) | pitch range (rad) |"]
+    lines += ["| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for terrain, by_level in results["cells"].items():
+        for level, m in by_level.items():
+            lines.append(
+                f"| {terrain} | {level} | {m['E_v']:.3f} | {m['E_yaw']:.3f} | {m['E_eep']:.3f} | {m['E_eeo']:.3f} "
+                f"| {m['success']:.2f} | {m['r_c']:.2f} | {m['pitch_range']:.3f} |"
+            )
+    lines += ["", "| terrain | l_ter |", "| --- | --- |"]
+    lines += [f"| {t} | {v} |" for t, v in results["l_ter"].items()]
+    if "V_w_s" in results:
+        lines += [
+            "",
+            f"V_w^s = {results['V_w_s']['volume']:.3f} m^3 ({results['V_w_s']['reached']}/{results['V_w_s']['targets']})",
+        ]
+        lines += [f"V_w^w = {results['V_w_w']['volume']:.3f} m^3 ({results['V_w_w']['reached']}/{results['V_w_w']['targets']})"]
+    return "\n".join(lines) + "\n"
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="tawbc-eval", description=__doc__.splitlines()[0])
+    parser.add_argument("--policy", required=True, help=f"one of {', '.join(POLICY_NAMES)}")
+    parser.add_argument("--terrain", default="mix", help="a terrain type, or 'mix' for all six (default mix)")
+    parser.add_argument("--levels", default="0-9", help="A or A-B (default 0-9)")
+    parser.add_argument("--episodes", type=int, default=20, help="episodes per terrain type and level (default 20)")
+    parser.add_argument("--seed", type=int, default=10_000, help="first episode seed; keep eval seeds apart from tuning ones")
+    parser.add_argument("--targets-per-episode", type=int, default=10, help="EE goals per episode (default 10, 3 s each)")
+    parser.add_argument("--workspace", action="store_true", help="also run the reach tests for V_w^s and V_w^w")
+    parser.add_argument("--targets", type=int, default=1000, help="reach-test targets (default 1000)")
+    parser.add_argument("--out", required=True, help="output folder for metrics.json and metrics.md")
+    args = parser.parse_args(argv)
+    try:
+        if args.policy not in POLICY_NAMES:
+            raise ValueError(f"--policy {args.policy!r} is unknown; allowed: {', '.join(POLICY_NAMES)}")
+        terrains = list(TERRAIN_TYPES) if args.terrain == "mix" else [args.terrain]
+        if any(t not in TERRAIN_TYPES for t in terrains):
+            raise ValueError(f"--terrain {args.terrain!r} is unknown; allowed: mix, {', '.join(TERRAIN_TYPES)}")
+        levels = _parse_levels(args.levels)
+        for name in ("episodes", "targets_per_episode", "targets"):
+            if getattr(args, name) < 1:
+                raise ValueError(f"--{name.replace('_', '-')} {getattr(args, name)} is out of range; allowed: >= 1")
+    except ValueError as err:
+        print(f"tawbc-eval: error: {err}", file=sys.stderr)
+        return 2
+
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    seconds = args.targets_per_episode * EE_GOAL_INTERVAL
+    results: dict = {"policy": args.policy, "seed": args.seed, "episodes": args.episodes, "cells": {}, "l_ter": {}}
+    start = time.perf_counter()
+    n_cells, done = len(terrains) * len(levels), 0
+    for terrain in terrains:
+        results["cells"][terrain] = {}
+        for level in levels:
+            env = B2Z1Env(EnvConfig(terrain=terrain, level=level, episode_length_s=seconds))
+            policy = make_policy(args.policy, env.course)
+            logs = [run_episode(env, policy, args.seed + 1000 * level + i) for i in range(args.episodes)]
+            m = cell_metrics(logs)
+            results["cells"][terrain][str(level)] = m
+            done += 1
+            print(
+                f"[{done}/{n_cells}] {terrain} level {level}: success {m['success']:.2f} E_v {m['E_v']:.3f} "
+                f"r_c {m['r_c']:.1f}% ({time.perf_counter() - start:.0f} s)",
+                flush=True,
+            )
+        per_level = {int(k): (v["success"], v["E_v"]) for k, v in results["cells"][terrain].items()}
+        results["l_ter"][terrain] = M.terrain_level(per_level)
+    if args.workspace:
+        results["V_w_s"] = reach_test(args.policy, args.targets, args.seed, walking=False)
+        results["V_w_w"] = reach_test(args.policy, args.targets, args.seed + 1, walking=True)
+    (out / "metrics.json").write_text(json.dumps(results, indent=2))
+    (out / "metrics.md").write_text(_markdown(results))
+    print(f"tawbc-eval: wrote {out / 'metrics.json'} and {out / 'metrics.md'}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
