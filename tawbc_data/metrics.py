@@ -9,8 +9,8 @@ Definitions, as the paper states them, made precise where it is loose:
 - V_w^s, V_w^w: volume of the convex hull of the reachable targets among those tried,
   reachable = E_eep <= 0.03 m and E_eeo <= 0.2 rad without collision (m^3).
 - r_c: unexpected contact rate, in %: the share of foot contact phases (a foot touching
-  the terrain without a break) that contain a horizontal impact (the contact force more
-  horizontal than vertical) or a slip (the foot sliding faster than 0.15 m/s for three
+  the terrain without a break) that contain a horizontal impact (the contact force within
+  18 degrees of horizontal) or a slip (the foot sliding faster than 0.15 m/s for three
   frames in a row once the first frame of the touchdown has passed).
 - pitch range: max - min of the base pitch over an episode (rad).
 - success: the share of episodes that end without a fall.
@@ -30,7 +30,10 @@ REACH_ROT_TOL = 0.2  # rad
 TRAVERSE_SUCCESS = 0.95
 TRAVERSE_E_V = 0.1  # m/s
 TOUCH_FORCE = 5.0  # N: below this a foot does not touch the terrain
-HORIZONTAL_IMPACT_RATIO = 1.0  # |F_xy| > this x |F_z|: a horizontal impact
+# |F_xy| > 3 |F_z| (within 18 degrees of horizontal): no friction cone of the randomised
+# friction (mu <= 1.2, 50 degrees) on ground tilted up to the steepest slope (20 degrees)
+# reaches that far, so only a hit on a near-vertical face (a riser, a block side) does
+HORIZONTAL_IMPACT_RATIO = 3.0
 SLIP_SPEED = 0.15  # m/s
 SLIP_FRAMES = 3
 
