@@ -102,6 +102,14 @@ def test_courses_are_seeded():
     assert not np.array_equal(ha, hc)
 
 
+def test_mjcf_hash_identifies_the_simulated_world():
+    from tawbc_data.sim.mjcf import mjcf_hash
+
+    a, b, c = (T.Course(T.CourseSpec(types=("flat", "steps"), levels=(2,), seed=s)) for s in (4, 4, 5))
+    assert mjcf_hash(a) == mjcf_hash(b) != mjcf_hash(c)  # the flat noise and the blocks differ
+    assert len(mjcf_hash(a)) == 64
+
+
 def test_bad_terrain_names_and_levels_raise():
     with pytest.raises(ValueError, match="terrain type 'lava' is unknown; allowed: flat"):
         T.CourseSpec.tile("lava", 0)

@@ -393,12 +393,6 @@ class Course:
             return "flat", 0
         return self.tiles[k].kind, self.tiles[k].level
 
-    def tile_centre(self, kind: str, level: int) -> tuple[float, float]:
-        for tile in self.tiles:
-            if tile.kind == kind and tile.level == level:
-                return tile.centre
-        raise ValueError(f"the course has no {kind!r} tile at level {level}")
-
     def mjcf(self) -> tuple[str, str]:
         """(asset XML, worldbody XML) of the whole course, border and safety floor included."""
         assets, geoms = [], []
