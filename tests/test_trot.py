@@ -16,7 +16,7 @@ def _walk(terrain, level, command, seed, seconds=5.0, blind=False):
     env = B2Z1Env(EnvConfig(terrain=terrain, level=level, base_command_interval_s=3600.0, episode_length_s=seconds))
     obs, info = env.reset(seed=seed)
     env.set_base_command(BaseCommand(*command))
-    trot = Trot(None if blind else env.course.height)
+    trot = Trot(None if blind else env.course)
     e_v, e_yaw, fell = [], [], False
     for t in range(int(seconds / 0.02)):
         q = obs["proprio"][PROPRIO_SLICES["q"]][:12].astype(np.float64)

@@ -44,8 +44,7 @@ class LocoExpert:
         self.reset()
 
     def reset(self, batch: int = 1) -> None:
-        height_fn = self.course.height if self.course is not None else None
-        self._trots = [Trot(height_fn, self.params) for _ in range(batch)]
+        self._trots = [Trot(self.course, self.params) for _ in range(batch)]
 
     def posture(self, obs_row: Mapping[str, np.ndarray], priv: Mapping) -> BodyPosture:
         return BodyPosture()

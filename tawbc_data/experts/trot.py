@@ -24,6 +24,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 
 from tawbc_data.sim import robot as R
@@ -32,6 +33,7 @@ from tawbc_data.sim.leg_kinematics import foot_positions, leg_ik, leg_jacobians
 from tawbc_data.sim.mjcf import CONTROL_DT
 from tawbc_data.sim.rotations import mat_from_quat, mat_from_rpy
 from tawbc_data.sim.sensing import NOMINAL_HEIGHT, fit_plane
+from tawbc_data.sim.terrain import Course, course_height_kernel
 
 G = 9.81
 STANCE_TIME = GAIT_PERIOD * DUTY_FACTOR
@@ -81,10 +83,11 @@ def _smoothstep(x):
 
 
 class Trot:
-    """The gait controller for one env; ``height_fn`` is the exact terrain, or None when blind."""
+    """The gait controller for one env; ``course`` is the exact terrain, or None when blind."""
 
-    def __init__(self, height_fn=None, params: TrotParams = TrotParams()):
-        self.height_fn = height_fn
+    def __init__(self, course: Course | None = None, params: TrotParams = TrotParams()):
+        self.height_fn = course.height if course is not None else None
+        self.course_args = course.kernel_args if course is not None else None
         self.params = params
         self.reset()
 
@@ -215,14 +218,26 @@ class Trot:
 
     def _off_edges(self, foothold: np.ndarray, heading: np.ndarray) -> np.ndarray:
         """Move each foothold to the nearest spot whose ground is level within the edge margin."""
-        m = self.params.edge_margin
-        side = np.array([-heading[1], heading[0]])
-        shifts = EDGE_SHIFTS[EDGE_ORDER] @ np.stack([heading, side])  # (c, 2) world
-        cand = foothold[:, None, :] + shifts[None]
-        probe = np.array([[0, 0], [m, 0], [-m, 0], [0, m], [0, -m]]) @ np.stack([heading, side])
-        around = cand[:, :, None, :] + probe[None, None]  # (n, c, 5, 2)
-        h = np.asarray(self.height_fn(around[..., 0], around[..., 1]))
-        level = np.ptp(h, axis=2) < 0.01
-        first = level.argmax(axis=1)  # candidates are ordered by distance
-        ok = level[np.arange(len(foothold)), first]
-        return np.where(ok[:, None], cand[np.arange(len(foothold)), first], foothold)
+        return _off_edges_kernel(foothold, heading, self.params.edge_margin, EDGE_SHIFTS[EDGE_ORDER], self.course_args)
+
+
+# compiled: candidates are tried nearest first and the search stops at the first level
+# spot, where the vectorised numpy version had to test all 153 x 5 probes per foot
+@numba.njit(cache=True)
+def _off_edges_kernel(foothold, heading, margin, shifts, course_args):
+    side = np.array([-heading[1], heading[0]])
+    probe = np.array([[0.0, 0.0], [margin, 0.0], [-margin, 0.0], [0.0, margin], [0.0, -margin]])
+    out = foothold.copy()
+    xs, ys, h = np.empty(5), np.empty(5), np.empty(5)
+    for f in range(foothold.shape[0]):
+        for c in range(shifts.shape[0]):
+            cx = foothold[f, 0] + shifts[c, 0] * heading[0] + shifts[c, 1] * side[0]
+            cy = foothold[f, 1] + shifts[c, 0] * heading[1] + shifts[c, 1] * side[1]
+            for j in range(5):
+                xs[j] = cx + probe[j, 0] * heading[0] + probe[j, 1] * side[0]
+                ys[j] = cy + probe[j, 0] * heading[1] + probe[j, 1] * side[1]
+            course_height_kernel(xs, ys, h, *course_args)
+            if h.max() - h.min() < 0.01:
+                out[f, 0], out[f, 1] = cx, cy
+                break
+    return out
