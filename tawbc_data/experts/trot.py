@@ -22,6 +22,7 @@ another policy visited:
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numba
@@ -29,13 +30,14 @@ import numpy as np
 
 from tawbc_data.sim import robot as R
 from tawbc_data.sim.gait import DUTY_FACTOR, FOOT_PHASE_OFFSETS, GAIT_PERIOD
-from tawbc_data.sim.leg_kinematics import foot_positions, leg_ik, leg_jacobians
+from tawbc_data.sim.leg_kinematics import foot_positions, ik_kernel, jacobian_kernel
 from tawbc_data.sim.mjcf import CONTROL_DT
 from tawbc_data.sim.rotations import mat_from_quat, mat_from_rpy
 from tawbc_data.sim.sensing import NOMINAL_HEIGHT, fit_plane
 from tawbc_data.sim.terrain import Course, course_height_kernel
 
 G = 9.81
+R_FOOT = R.FOOT_RADIUS
 STANCE_TIME = GAIT_PERIOD * DUTY_FACTOR
 SWING_TIME = GAIT_PERIOD * (1 - DUTY_FACTOR)
 LEG_KP = np.array([R.KP[p] for p in R.LEG_PARTS])
@@ -77,148 +79,220 @@ class BodyPosture:
     roll: float = 0.0
 
 
-def _smoothstep(x):
-    x = np.clip(x, 0.0, 1.0)
-    return x * x * (3 - 2 * x)
+# the kernel reads the parameters as one array, in TrotParams' field order
+_PARAM_NAMES = tuple(f.name for f in dataclasses.fields(TrotParams))
+_NO_TERRAIN = (np.zeros(5), np.zeros((0, 12)), np.zeros((0, 5)), np.zeros(0))
 
 
 class Trot:
     """The gait controller for one env; ``course`` is the exact terrain, or None when blind."""
 
     def __init__(self, course: Course | None = None, params: TrotParams = TrotParams()):
-        self.height_fn = course.height if course is not None else None
-        self.course_args = course.kernel_args if course is not None else None
+        self.course_args = course.kernel_args if course is not None else _NO_TERRAIN
+        self.perceptive = course is not None
         self.params = params
+        self._p = np.array([float(getattr(params, n)) for n in _PARAM_NAMES])
         self.reset()
 
     def reset(self) -> None:
-        self._ref = None  # (x, y, yaw) pose reference
+        self._ref = np.zeros(3)  # (x, y, yaw) pose reference
         self._liftoff = np.zeros((4, 3))
-        self._touchdown = None  # (4, 3) soles at the latest touchdowns
-        self._was_stance = np.ones(4, dtype=bool)
+        self._touchdown = np.zeros((4, 3))  # soles at the latest touchdowns
+        self._was_stance = np.ones(4, dtype=np.bool_)
+        self._started = np.zeros(1, dtype=np.bool_)
 
-    # ------------------------------------------------------------------ ground
     def ground_plane(self) -> tuple[np.ndarray, float]:
         """(normal, offset) of the plane through the latest touchdown points."""
         return fit_plane(self._touchdown)
 
-    def _update_memory(self, feet_w: np.ndarray, stance: np.ndarray, contact: np.ndarray) -> None:
-        soles = feet_w - np.array([0.0, 0.0, R.FOOT_RADIUS])
-        if self._touchdown is None:
-            self._touchdown = soles.copy()
-        for k in range(4):
-            if not stance[k] and self._was_stance[k]:
-                self._liftoff[k] = feet_w[k]
-            if stance[k] and contact[k]:
-                self._touchdown[k] = soles[k]
-        self._was_stance = stance.copy()
-
-    # ------------------------------------------------------------------ the step
     def targets(self, priv: dict, command: np.ndarray, phase: float, posture: BodyPosture, q_leg: np.ndarray) -> np.ndarray:
         """12 leg joint targets (rad) for this control step."""
-        p = self.params
-        base_pos, base_rot = priv["base_pos"], mat_from_quat(priv["base_quat"])
-        yaw = np.arctan2(base_rot[1, 0], base_rot[0, 0])
-        vel_w, feet_w = priv["base_lin_vel"], priv["foot_pos"]
-        standing = command[0] == 0.0 and command[1] == 0.0
-        foot_phase = (phase + FOOT_PHASE_OFFSETS) % 1.0
-        offsets = (feet_w - base_pos) @ base_rot - FOOT_LINE  # feet away from their nominal places
-        if standing and np.hypot(offsets[:, 0], offsets[:, 1]).max() > p.restep:
-            standing = False  # step in place to put the feet back under the body
-        stance = np.ones(4, dtype=bool) if standing else foot_phase < DUTY_FACTOR
-        self._update_memory(feet_w, stance, priv["contact"])
+        return _trot_step(
+            np.asarray(priv["base_pos"], np.float64),
+            np.asarray(priv["base_quat"], np.float64),
+            np.asarray(priv["base_lin_vel"], np.float64),
+            np.asarray(priv["base_ang_vel"], np.float64),
+            np.asarray(priv["foot_pos"], np.float64),
+            np.asarray(priv["contact"], np.bool_),
+            float(priv.get("payload", 0.0)),
+            np.asarray(command, np.float64),
+            float(phase),
+            np.array([posture.height, posture.pitch, posture.roll]),
+            np.ascontiguousarray(q_leg, np.float64),
+            self._p,
+            self.perceptive,
+            self.course_args,
+            self._ref,
+            self._liftoff,
+            self._touchdown,
+            self._was_stance,
+            self._started,
+        )
 
-        # pose reference: integrated from the commands, kept near the actual base
-        if self._ref is None:
-            self._ref = np.array([base_pos[0], base_pos[1], yaw])
-        v_cmd_w = command[0] * np.array([np.cos(self._ref[2]), np.sin(self._ref[2])])
-        self._ref[:2] += v_cmd_w * CONTROL_DT
-        self._ref[2] += command[1] * CONTROL_DT
-        d_xy = self._ref[:2] - base_pos[:2]
-        dist = np.linalg.norm(d_xy)
-        if dist > p.xy_slack:
-            self._ref[:2] = base_pos[:2] + d_xy * (p.xy_slack / dist)
-        yaw_err = np.clip((self._ref[2] - yaw + np.pi) % (2 * np.pi) - np.pi, -p.yaw_slack, p.yaw_slack)
-        self._ref[2] = yaw + yaw_err
 
-        # desired base frame
-        if standing:  # over the feet: where the stance would put them at their nominal places
-            centre = self._touchdown[:, :2].mean(axis=0) - base_rot[:2, :2] @ FOOT_LINE[:, :2].mean(axis=0)
-            self._ref[:2] = base_pos[:2] + np.clip(centre - base_pos[:2], -p.xy_slack, p.xy_slack)
-        lead = base_pos[:2] + v_cmd_w * p.lead_time + p.ref_gain * (self._ref[:2] - base_pos[:2])
-        lead -= p.vel_damping * (vel_w[:2] - v_cmd_w)
-        push = lead - base_pos[:2]
-        n_push = np.linalg.norm(push)
-        if n_push > p.max_push:
-            lead = base_pos[:2] + push * (p.max_push / n_push)
-        yaw_rate = base_rot[2] @ priv["base_ang_vel"]
-        des_yaw = yaw + command[1] * p.lead_time + p.yaw_gain * yaw_err - p.yaw_damping * (yaw_rate - command[1])
-        normal, offset = self.ground_plane()
-        ground_z = -(offset + normal[0] * lead[0] + normal[1] * lead[1]) / normal[2]
-        des_pos = np.array([lead[0], lead[1], ground_z + posture.height])
-        # the ground plane's slope along and across the desired heading
-        c, s = np.cos(des_yaw), np.sin(des_yaw)
-        slope_fwd = -(normal[0] * c + normal[1] * s) / normal[2]
-        pitch = posture.pitch - p.terrain_pitch * np.arctan(slope_fwd)
-        des_rot = mat_from_rpy(posture.roll, pitch, des_yaw)
+# one compiled call per control step: the numpy version spent some 70 small array
+# operations a step, several times the arithmetic (benchmarks/experts.py)
+_P = {name: i for i, name in enumerate(_PARAM_NAMES)}
+_SWING_CLEARANCE, _RAIBERT, _MAX_PUSH, _LEAD = _P["swing_clearance"], _P["raibert_gain"], _P["max_push"], _P["lead_time"]
+_REF_GAIN, _YAW_GAIN, _YAW_DAMP, _VEL_DAMP = _P["ref_gain"], _P["yaw_gain"], _P["yaw_damping"], _P["vel_damping"]
+_XY_SLACK, _YAW_SLACK, _REACH_DOWN, _EDGE = _P["xy_slack"], _P["yaw_slack"], _P["reach_down"], _P["edge_margin"]
+_TERRAIN_PITCH, _SAMPLES, _RESTEP, _UNDER = _P["terrain_pitch"], _P["path_samples"], _P["restep"], _P["set_down_under_foot"]
+_ORDERED_SHIFTS = np.ascontiguousarray(EDGE_SHIFTS[EDGE_ORDER])
+_TOTAL_MASS = R.total_mass()
 
-        targets_w = feet_w.copy()
-        late = stance & ~priv["contact"]
-        targets_w[late, 2] -= p.reach_down
-        swing = np.flatnonzero(~stance)
-        if swing.size:
-            targets_w[swing] = self._swing_targets(
-                swing, foot_phase[swing], base_pos, yaw, vel_w, v_cmd_w, command[1], feet_w[swing]
-            )
 
-        # stance feet into the desired base frame, swing feet into the actual one
-        targets_b = np.where(stance[:, None], (targets_w - des_pos) @ des_rot, (targets_w - base_pos) @ base_rot)
-        q = leg_ik(targets_b)
-        n_stance = int(stance.sum())
-        if n_stance:  # weight share of each stance foot as joint torques folded into the targets
-            mass = R.total_mass() + priv.get("payload", 0.0)
-            f_base = base_rot.T @ np.array([0.0, 0.0, -mass * G / n_stance])  # what a foot pushes on the ground
-            tau = np.einsum("kij,i->kj", leg_jacobians(q_leg.reshape(4, 3)), f_base)
-            q[stance] += tau[stance] / LEG_KP
-        return np.clip(q.ravel(), LEG_LO, LEG_HI)
+@numba.njit(cache=True)
+def _smooth(x):
+    x = min(max(x, 0.0), 1.0)
+    return x * x * (3 - 2 * x)
 
-    def _swing_targets(self, swing, foot_phase, base_pos, yaw, vel_w, v_cmd_w, yaw_cmd, feet_now) -> np.ndarray:
-        p = self.params
-        progress = (foot_phase - DUTY_FACTOR) / (1 - DUTY_FACTOR)
-        remaining = (1 - progress) * SWING_TIME
-        ahead = remaining + STANCE_TIME / 2
-        yaw_at = yaw + yaw_cmd * ahead
+
+@numba.njit(cache=True)
+def _height1(x, y, course_args):
+    xs, ys, out = np.array([x]), np.array([y]), np.empty(1)
+    course_height_kernel(xs, ys, out, *course_args)
+    return out[0]
+
+
+@numba.njit(cache=True)
+def _trot_step(base_pos, base_quat, vel_w, ang_vel_b, feet_w, contact, payload, command, phase, posture, q_leg, p,
+               perceptive, course_args, ref, liftoff, touchdown, was_stance, started):  # fmt: skip
+    base_rot = mat_from_quat(base_quat)
+    yaw = np.arctan2(base_rot[1, 0], base_rot[0, 0])
+    standing = command[0] == 0.0 and command[1] == 0.0
+    foot_phase = np.empty(4)
+    far = 0.0
+    for k in range(4):
+        foot_phase[k] = (phase + FOOT_PHASE_OFFSETS[k]) % 1.0
+        rel = feet_w[k] - base_pos
+        ox = rel[0] * base_rot[0, 0] + rel[1] * base_rot[1, 0] + rel[2] * base_rot[2, 0] - FOOT_LINE[k, 0]
+        oy = rel[0] * base_rot[0, 1] + rel[1] * base_rot[1, 1] + rel[2] * base_rot[2, 1] - FOOT_LINE[k, 1]
+        far = max(far, np.hypot(ox, oy))
+    if standing and far > p[_RESTEP]:
+        standing = False  # step in place to put the feet back under the body
+    stance = np.empty(4, dtype=np.bool_)
+    for k in range(4):
+        stance[k] = standing or foot_phase[k] < DUTY_FACTOR
+
+    # memory: liftoff and touchdown points from the observed feet
+    if not started[0]:
+        for k in range(4):
+            touchdown[k] = feet_w[k]
+            touchdown[k, 2] -= R_FOOT
+        ref[0], ref[1], ref[2] = base_pos[0], base_pos[1], yaw
+        started[0] = True
+    for k in range(4):
+        if not stance[k] and was_stance[k]:
+            liftoff[k] = feet_w[k]
+        if stance[k] and contact[k]:
+            touchdown[k] = feet_w[k]
+            touchdown[k, 2] -= R_FOOT
+        was_stance[k] = stance[k]
+
+    # pose reference: integrated from the commands, kept near the actual base
+    v_cmd = np.array([command[0] * np.cos(ref[2]), command[0] * np.sin(ref[2])])
+    ref[0] += v_cmd[0] * CONTROL_DT
+    ref[1] += v_cmd[1] * CONTROL_DT
+    ref[2] += command[1] * CONTROL_DT
+    dx, dy = ref[0] - base_pos[0], ref[1] - base_pos[1]
+    dist = np.hypot(dx, dy)
+    if dist > p[_XY_SLACK]:
+        ref[0], ref[1] = base_pos[0] + dx * p[_XY_SLACK] / dist, base_pos[1] + dy * p[_XY_SLACK] / dist
+    yaw_err = min(max((ref[2] - yaw + np.pi) % (2 * np.pi) - np.pi, -p[_YAW_SLACK]), p[_YAW_SLACK])
+    ref[2] = yaw + yaw_err
+
+    # desired base frame
+    if standing:  # over the feet: where the stance would put them at their nominal places
+        mx = my = fx = fy = 0.0
+        for k in range(4):
+            mx += touchdown[k, 0] / 4
+            my += touchdown[k, 1] / 4
+            fx += FOOT_LINE[k, 0] / 4
+            fy += FOOT_LINE[k, 1] / 4
+        cx = mx - (base_rot[0, 0] * fx + base_rot[0, 1] * fy)
+        cy = my - (base_rot[1, 0] * fx + base_rot[1, 1] * fy)
+        ref[0] = base_pos[0] + min(max(cx - base_pos[0], -p[_XY_SLACK]), p[_XY_SLACK])
+        ref[1] = base_pos[1] + min(max(cy - base_pos[1], -p[_XY_SLACK]), p[_XY_SLACK])
+    lead = np.empty(2)
+    for i in range(2):
+        lead[i] = (base_pos[i] + v_cmd[i] * p[_LEAD] + p[_REF_GAIN] * (ref[i] - base_pos[i])
+                   - p[_VEL_DAMP] * (vel_w[i] - v_cmd[i]))  # fmt: skip
+    px, py = lead[0] - base_pos[0], lead[1] - base_pos[1]
+    n_push = np.hypot(px, py)
+    if n_push > p[_MAX_PUSH]:
+        lead[0], lead[1] = base_pos[0] + px * p[_MAX_PUSH] / n_push, base_pos[1] + py * p[_MAX_PUSH] / n_push
+    yaw_rate = base_rot[2, 0] * ang_vel_b[0] + base_rot[2, 1] * ang_vel_b[1] + base_rot[2, 2] * ang_vel_b[2]
+    des_yaw = yaw + command[1] * p[_LEAD] + p[_YAW_GAIN] * yaw_err - p[_YAW_DAMP] * (yaw_rate - command[1])
+    normal, offset = fit_plane(touchdown)
+    ground_z = -(offset + normal[0] * lead[0] + normal[1] * lead[1]) / normal[2]
+    des_pos = np.array([lead[0], lead[1], ground_z + posture[0]])
+    c, s = np.cos(des_yaw), np.sin(des_yaw)
+    slope_fwd = -(normal[0] * c + normal[1] * s) / normal[2]
+    des_rot = mat_from_rpy(posture[2], posture[1] - p[_TERRAIN_PITCH] * np.arctan(slope_fwd), des_yaw)
+
+    # foot targets in the world
+    targets_w = feet_w.copy()
+    heading = np.array([np.cos(yaw), np.sin(yaw)])
+    for k in range(4):
+        if stance[k]:
+            if not contact[k]:
+                targets_w[k, 2] -= p[_REACH_DOWN]  # a stance foot still in the air: put it down
+            continue
+        progress = (foot_phase[k] - DUTY_FACTOR) / (1 - DUTY_FACTOR)
+        ahead = (1 - progress) * SWING_TIME + STANCE_TIME / 2
+        yaw_at = yaw + command[1] * ahead
         ca, sa = np.cos(yaw_at), np.sin(yaw_at)
-        nominal = FOOT_LINE[swing, :2]
-        hip_w = np.stack([ca * nominal[:, 0] - sa * nominal[:, 1], sa * nominal[:, 0] + ca * nominal[:, 1]], axis=1)
-        foothold = base_pos[:2] + v_cmd_w * ahead[:, None] + hip_w + p.raibert_gain * (vel_w[:2] - v_cmd_w)
-        start = self._liftoff[swing]
-        if self.height_fn is None:  # blind: flat ground at the touchdown plane, fixed clearance
-            normal, offset = self.ground_plane()
-            ground_td = -(offset + foothold @ normal[:2]) / normal[2]
-            apex = np.maximum(start[:, 2], ground_td + R.FOOT_RADIUS) + p.swing_clearance
-        else:
-            foothold = self._off_edges(foothold, np.array([np.cos(yaw), np.sin(yaw)]))
-            ground_td = np.asarray(self.height_fn(foothold[:, 0], foothold[:, 1]))
-            t = np.linspace(0.0, 1.0, p.path_samples)
-            xs = start[:, None, 0] + t[None] * (foothold[:, None, 0] - start[:, None, 0])
-            ys = start[:, None, 1] + t[None] * (foothold[:, None, 1] - start[:, None, 1])
-            apex = np.asarray(self.height_fn(xs, ys)).max(axis=1) + R.FOOT_RADIUS + p.swing_clearance
+        fh = np.empty((1, 2))
+        fh[0, 0] = (base_pos[0] + v_cmd[0] * ahead + ca * FOOT_LINE[k, 0] - sa * FOOT_LINE[k, 1]
+                    + p[_RAIBERT] * (vel_w[0] - v_cmd[0]))  # fmt: skip
+        fh[0, 1] = (base_pos[1] + v_cmd[1] * ahead + sa * FOOT_LINE[k, 0] + ca * FOOT_LINE[k, 1]
+                    + p[_RAIBERT] * (vel_w[1] - v_cmd[1]))  # fmt: skip
+        start = liftoff[k]
+        if perceptive:
+            fh = _off_edges_kernel(fh, heading, p[_EDGE], _ORDERED_SHIFTS, course_args)
+            ground_td = _height1(fh[0, 0], fh[0, 1], course_args)
+            n_s = int(p[_SAMPLES])
+            xs, ys, hs = np.empty(n_s), np.empty(n_s), np.empty(n_s)
+            for j in range(n_s):
+                t = j / (n_s - 1)
+                xs[j] = start[0] + t * (fh[0, 0] - start[0])
+                ys[j] = start[1] + t * (fh[0, 1] - start[1])
+            course_height_kernel(xs, ys, hs, *course_args)
+            apex = hs.max() + R_FOOT + p[_SWING_CLEARANCE]
+            if p[_UNDER] > 0.5 and progress > 0.65:  # set down on the ground under the foot itself
+                ground_td = _height1(feet_w[k, 0], feet_w[k, 1], course_args)
+        else:  # blind: flat ground at the touchdown plane, fixed clearance
+            ground_td = -(offset + normal[0] * fh[0, 0] + normal[1] * fh[0, 1]) / normal[2]
+            apex = max(start[2], ground_td + R_FOOT) + p[_SWING_CLEARANCE]
         # lift, move, set down: horizontal motion between 15 % and 85 % of the swing
-        w = _smoothstep((progress - 0.15) / 0.7)
-        xy = start[:, :2] + w[:, None] * (foothold - start[:, :2])
-        if self.height_fn is not None and p.set_down_under_foot:  # the ground under the foot itself
-            under = np.asarray(self.height_fn(feet_now[:, 0], feet_now[:, 1]))
-            ground_td = np.where(progress > 0.65, under, ground_td)
-        z_td = ground_td + R.FOOT_RADIUS
-        up = _smoothstep(progress / 0.35)
-        down = _smoothstep((progress - 0.65) / 0.35)
-        z = (1 - down) * (start[:, 2] + up * (apex - start[:, 2])) + down * z_td
-        return np.column_stack([xy, z])
+        w = _smooth((progress - 0.15) / 0.7)
+        up, down = _smooth(progress / 0.35), _smooth((progress - 0.65) / 0.35)
+        targets_w[k, 0] = start[0] + w * (fh[0, 0] - start[0])
+        targets_w[k, 1] = start[1] + w * (fh[0, 1] - start[1])
+        targets_w[k, 2] = (1 - down) * (start[2] + up * (apex - start[2])) + down * (ground_td + R_FOOT)
 
-    def _off_edges(self, foothold: np.ndarray, heading: np.ndarray) -> np.ndarray:
-        """Move each foothold to the nearest spot whose ground is level within the edge margin."""
-        return _off_edges_kernel(foothold, heading, self.params.edge_margin, EDGE_SHIFTS[EDGE_ORDER], self.course_args)
+    # stance feet into the desired base frame, swing feet into the actual one; IK
+    targets_b = np.empty((1, 4, 3))
+    for k in range(4):
+        origin, rot = (des_pos, des_rot) if stance[k] else (base_pos, base_rot)
+        d = targets_w[k] - origin
+        for i in range(3):
+            targets_b[0, k, i] = d[0] * rot[0, i] + d[1] * rot[1, i] + d[2] * rot[2, i]
+    q = ik_kernel(targets_b)[0]
+    n_stance = stance.sum()
+    if n_stance > 0:  # weight share of each stance foot as joint torques folded into the targets
+        f_z = -(_TOTAL_MASS + payload) * G / n_stance  # what a foot pushes on the ground (world z)
+        f_base = f_z * base_rot[2]  # = R^T (0, 0, f_z)
+        jac = jacobian_kernel(q_leg.reshape(1, 4, 3))[0]
+        for k in range(4):
+            if stance[k]:
+                for j in range(3):
+                    tau = jac[k, 0, j] * f_base[0] + jac[k, 1, j] * f_base[1] + jac[k, 2, j] * f_base[2]
+                    q[k, j] += tau / LEG_KP[j]
+    out = q.ravel().copy()
+    for i in range(12):
+        out[i] = min(max(out[i], LEG_LO[i]), LEG_HI[i])
+    return out
 
 
 # compiled: candidates are tried nearest first and the search stops at the first level

@@ -28,7 +28,8 @@ def _batched(kernel, a: np.ndarray) -> np.ndarray:
 
 
 @_jit
-def _fk(q):
+def fk_kernel(q):
+    """Compiled FK on (N, 4, 3) joint angles."""
     out = np.empty_like(q)
     for n in range(q.shape[0]):
         for k in range(4):
@@ -43,7 +44,8 @@ def _fk(q):
 
 
 @_jit
-def _ik(p):
+def ik_kernel(p):
+    """Compiled IK on (N, 4, 3) foot positions."""
     out = np.empty_like(p)
     for n in range(p.shape[0]):
         for k in range(4):
@@ -61,7 +63,8 @@ def _ik(p):
 
 
 @_jit
-def _jac(q):
+def jacobian_kernel(q):
+    """Compiled Jacobians on (N, 4, 3) joint angles."""
     out = np.zeros((q.shape[0], 4, 3, 3))
     for n in range(q.shape[0]):
         for k in range(4):
@@ -80,7 +83,7 @@ def _jac(q):
 
 def foot_positions(q: np.ndarray) -> np.ndarray:
     """Foot centres (..., 4, 3) in the base frame for leg joint angles (..., 4, 3)."""
-    return _batched(_fk, q)
+    return _batched(fk_kernel, q)
 
 
 def leg_ik(p: np.ndarray) -> np.ndarray:
@@ -91,9 +94,9 @@ def leg_ik(p: np.ndarray) -> np.ndarray:
     (the foot goes as far as it can along the same direction); angles are not clipped to
     the joint ranges.
     """
-    return _batched(_ik, p)
+    return _batched(ik_kernel, p)
 
 
 def leg_jacobians(q: np.ndarray) -> np.ndarray:
     """d foot / d (hip, thigh, calf): (..., 4, 3, 3), rows x y z of the base frame."""
-    return _batched(_jac, q)
+    return _batched(jacobian_kernel, q)
