@@ -32,6 +32,7 @@ from tawbc_data.sim.commands import (
     EE_GOAL_INTERVAL,
     GOAL_MODES,
     BaseCommand,
+    EEGoal,
     EEGoalSampler,
     sample_base_command,
 )
@@ -430,8 +431,6 @@ class B2Z1Env(gym.Env):
         """Command an EE goal given in the world now: expressed in the goal sampler's frame
         (so it moves with that frame), reached over ``duration`` s from the current EE pose,
         then held for ``hold`` s before the env draws the next one. For reach tests."""
-        from tawbc_data.sim.commands import EEGoal
-
         frame_pos, frame_rot = self._goal_frame()
         ee_pos, ee_rot = self.arm.ee_pose(self.data)
         self.goal = EEGoal(
