@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import mujoco
 import numpy as np
+import pytest
 from conftest import course_and_model
 
 from tawbc_data.sim import robot as R
@@ -28,13 +29,17 @@ def test_dls_step_is_the_damped_least_squares_formula():
     expected = jac.T @ np.linalg.solve(jac @ jac.T + lam**2 * np.eye(6), err)
     qpos = np.zeros(10)
     out = dls_targets_kernel(
-        jacp, jacr, dof, np.zeros(3), np.eye(3), err[:3], np.eye(3), qpos, dof, -np.ones(6) * 10, np.ones(6) * 10, lam, 1e9
-    )
+        jacp, jacr, dof, np.zeros(3), np.eye(3), err[:3], np.eye(3), qpos, dof, -np.ones(6) * 10, np.ones(6) * 10, lam, 1e9,
+        np.zeros((0, 6)), np.zeros(0),
+    )  # fmt: skip
     np.testing.assert_allclose(out, expected, atol=1e-12)
 
 
 def test_random_reachable_targets_converge_from_a_fixed_base():
-    """>= 95 % of FK poses of random arm configurations, reached within 3 mm and 0.05 rad."""
+    """>= 95 % of FK poses of random arm configurations, reached within 3 mm and 0.05 rad.
+
+    Reachable: configurations that keep the arm clear of the trunk, head and lidar (the
+    IK's keep-out rows would rightly refuse the others)."""
     _, model = course_and_model("flat", 0)
     arm = ArmKinematics(model)
     rng = np.random.default_rng(42)
@@ -43,9 +48,13 @@ def test_random_reachable_targets_converge_from_a_fixed_base():
     base_pos = np.array([1.0, -2.0, 0.5])
     quat = np.empty(4)
     mujoco.mju_mat2Quat(quat, base_rot.ravel())
-    hits, n = 0, 200
-    for _ in range(n):
-        p_b, r_b = arm.fk_in_base(rng.uniform(SAMPLE_LO, SAMPLE_HI))
+    hits, n = 0, 0
+    while n < 200:
+        q = rng.uniform(SAMPLE_LO, SAMPLE_HI)
+        if arm.touches_body(q):
+            continue
+        p_b, r_b = arm.fk_in_base(q)
+        n += 1
         goal_pos, goal_rot = base_pos + base_rot @ p_b, base_rot @ r_b
         arm.solve(goal_pos, goal_rot, np.array(R.ARM_HOME), base_qpos=np.concatenate([base_pos, quat]))
         pos, rot = arm.scratch_ee_pose()
@@ -84,3 +93,30 @@ def test_servo_driven_arm_reaches_front_targets_in_simulation():
         pos, rot = arm.ee_pose(data)
         hits += np.linalg.norm(pos - goal_pos) <= 0.003 and geodesic_angle(rot, goal_rot) <= 0.05
     assert hits >= 18, hits
+
+
+def test_keep_out_measures_clearance_and_pushes_points_away():
+    from tawbc_data.sim import robot as R
+    from tawbc_data.sim.arm_ik import _clearance
+
+    above_trunk = np.array([0.0, 0.0, R.TRUNK_HALF[2] + 0.03])
+    d, n = _clearance(above_trunk)
+    assert d == pytest.approx(0.03) and np.allclose(n, [0, 0, 1])
+    beside_lidar = np.array([R.LIDAR_POS[0], R.LIDAR_RADIUS + 0.02, R.LIDAR_POS[2]])
+    d, n = _clearance(beside_lidar)
+    assert d == pytest.approx(0.02) and np.allclose(n, [0, 1, 0])
+    inside = np.array([0.1, 0.0, 0.0])
+    assert _clearance(inside)[0] < 0
+    # the IK's keep-out rows push the arm away: a step along them raises the clearance
+    _, model = course_and_model("flat", 0)
+    arm = ArmKinematics(model)
+    rng = np.random.default_rng(0)
+    touching = [q for q in rng.uniform(SAMPLE_LO, SAMPLE_HI, (400, 6)) if arm.touches_body(q)]
+    assert len(touching) > 10
+    for q in touching[:10]:
+        arm.touches_body(q)
+        rows, err = arm.keep_out(arm._scratch)
+        dq = np.linalg.lstsq(rows, err, rcond=None)[0]  # what the rows ask of the joints
+        arm.touches_body(q + 0.2 * dq)
+        after = arm.keep_out(arm._scratch)[1]
+        assert after.sum() < err.sum()

@@ -25,7 +25,7 @@ def test_base_commands_cover_the_ranges_with_a_share_standing():
 
 def _sampler(mode, height=-10.0):
     _, model = course_and_model("flat", 0)
-    return C.EEGoalSampler(mode, lambda x, y: height, ArmKinematics(model).fk_in_base)
+    return C.EEGoalSampler(mode, lambda x, y: height, ArmKinematics(model))
 
 
 def test_fcp_goals_are_spherical_around_the_centre_of_s():
@@ -84,7 +84,7 @@ def test_interpolation_moves_from_the_current_pose_to_the_goal():
 
 def test_goals_colliding_with_terrain_or_trunk_are_rejected():
     course, model = course_and_model("stairs_down", 9)
-    sampler = C.EEGoalSampler("fcp", course.height, ArmKinematics(model).fk_in_base)
+    sampler = C.EEGoalSampler("fcp", course.height, ArmKinematics(model))
     rng = np.random.default_rng(2)
     base_pos = np.array([0.9, 0.0, course.height(0.9, 0.0) + NOMINAL_HEIGHT])  # at the platform edge
     base_rot = mat_from_rpy(0.0, 0.3, 0.0)

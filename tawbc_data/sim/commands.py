@@ -13,7 +13,8 @@ EE goal, by mode:
 - ``base`` (ablation d): the same sphere fixed in the base frame B, centred on the
   shoulder.
 - ``arm_config`` (pi_l): the pose, in B, of forward kinematics of a random arm
-  configuration within ``robot.ARM_SAMPLE_RANGE``.
+  configuration within ``robot.ARM_SAMPLE_RANGE`` that keeps the arm off the trunk, head
+  and lidar.
 
 A goal is drawn every T_i s; candidates whose EE point or wrist is within 5 cm of the
 terrain or of the trunk are rejected and redrawn. Over the interval the command moves
@@ -161,20 +162,22 @@ def collides_with_trunk(p_base: np.ndarray, margin: float = GOAL_CLEARANCE) -> b
 class EEGoalSampler:
     """Draws EE goals in one of ``GOAL_MODES``, rejecting terrain and trunk collisions."""
 
-    def __init__(self, mode: str, height_fn, arm_fk, interval: float = EE_GOAL_INTERVAL):
+    def __init__(self, mode: str, height_fn, arm, interval: float = EE_GOAL_INTERVAL):
+        """``arm``: the model's ``ArmKinematics`` (forward kinematics, self-contact check)."""
         if mode not in GOAL_MODES:
             raise ValueError(f"goal_sampling {mode!r} is unknown; allowed: {', '.join(GOAL_MODES)}")
-        self.mode, self.height_fn, self.arm_fk, self.interval = mode, height_fn, arm_fk, interval
+        self.mode, self.height_fn, self.arm, self.interval = mode, height_fn, arm, interval
         self.frame = "G" if mode == "fcp" else "B"
         lo = np.array([R.ARM_SAMPLE_RANGE[j][0] for j in R.ARM_JOINTS])
         hi = np.array([R.ARM_SAMPLE_RANGE[j][1] for j in R.ARM_JOINTS])
         self._arm_range = (lo, hi)
-        self._home = arm_fk(np.array(R.ARM_HOME))
+        self._home = arm.fk_in_base(np.array(R.ARM_HOME))
         self.rejected = 0  # candidates rejected so far (for diagnostics)
 
-    def _candidate(self, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
-        if self.mode == "arm_config":
-            return self.arm_fk(rng.uniform(*self._arm_range))
+    def _candidate(self, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray] | None:
+        if self.mode == "arm_config":  # a configuration that keeps the arm off the robot's body
+            q = rng.uniform(*self._arm_range)
+            return None if self.arm.touches_body(q) else self.arm.fk_in_base(q)
         centre = SPHERE_CENTRE_IN_G if self.mode == "fcp" else SHOULDER_IN_BASE
         offset = spherical_offset(rng.uniform(*EE_L_RANGE), rng.uniform(*EE_P_RANGE), rng.uniform(*EE_Y_RANGE))
         return centre + offset, mat_from_rpy(*rng.uniform(*EE_RPY_RANGE, 3))
@@ -191,9 +194,11 @@ class EEGoalSampler:
     def sample(self, rng, frame_pos, frame_rot, base_pos, base_rot, ee_pos_w, ee_rot_w) -> EEGoal:
         """A new goal in the frame (frame_pos, frame_rot), starting from the current EE pose."""
         for _ in range(MAX_GOAL_TRIES):
-            pos, rot = self._candidate(rng)
-            if not self.collides(frame_pos + frame_rot @ pos, frame_rot @ rot, base_pos, base_rot):
-                break
+            candidate = self._candidate(rng)
+            if candidate is not None:
+                pos, rot = candidate
+                if not self.collides(frame_pos + frame_rot @ pos, frame_rot @ rot, base_pos, base_rot):
+                    break
             self.rejected += 1
         else:  # nothing collision-free drawn: hold the default arm pose
             home_pos, rot = self._home

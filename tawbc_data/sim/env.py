@@ -136,7 +136,7 @@ class _Views:
 @numba.njit(cache=True)
 def _apply_controls(
     action, default, scale, leg_lo, leg_hi, ctrl, jacp, jacr, dof_adr, ee_pos, ee_rot, goal_pos, goal_rot, qpos, qpos_adr,
-    arm_lo, arm_hi, qfrc_bias, qfrc_applied, torque_limit,
+    arm_lo, arm_hi, qfrc_bias, qfrc_applied, torque_limit, extra_jac, extra_err,
 ):  # fmt: skip
     """Everything that goes into the simulator for one control step, in one compiled call:
     leg targets (default stance + scale * action, clipped), arm targets by DLS IK, and the
@@ -147,8 +147,9 @@ def _apply_controls(
     for i in range(action.size):
         ctrl[i] = min(max(default[i] + scale * action[i], leg_lo[i]), leg_hi[i])
     ctrl[12:18] = dls_targets_kernel(
-        jacp, jacr, dof_adr, ee_pos, ee_rot, goal_pos, goal_rot, qpos, qpos_adr, arm_lo, arm_hi, IK_DAMPING, IK_MAX_STEP
-    )
+        jacp, jacr, dof_adr, ee_pos, ee_rot, goal_pos, goal_rot, qpos, qpos_adr, arm_lo, arm_hi, IK_DAMPING, IK_MAX_STEP,
+        extra_jac, extra_err,
+    )  # fmt: skip
     feed_forward(qfrc_bias, qfrc_applied, dof_adr, torque_limit)
     return True
 
@@ -207,9 +208,7 @@ class B2Z1Env(gym.Env):
                 "extero": gym.spaces.Box(-np.inf, np.inf, extero_shape, np.float32),
             }
         )
-        self.goal_sampler = EEGoalSampler(
-            self.config.goal_sampling, self.course.height, self.arm.fk_in_base, self.config.ee_goal_interval_s
-        )
+        self.goal_sampler = EEGoalSampler(self.config.goal_sampling, self.course.height, self.arm, self.config.ee_goal_interval_s)
         self._episode_steps = round(self.config.episode_length_s / CONTROL_DT)
         self._spawn_tiles = [
             t
@@ -308,6 +307,7 @@ class B2Z1Env(gym.Env):
             raise ValueError(f"action must have shape (12,), got {a.shape}")
         m, d, v, arm = self.model, self.data, self._views, self.arm
         mujoco.mj_jacSite(m, d, arm.jacp, arm.jacr, arm.ee_site)
+        extra_jac, extra_err = arm.keep_out(d)
         if not _apply_controls(
             a,
             R.DEFAULT_LEG_Q,
@@ -329,6 +329,8 @@ class B2Z1Env(gym.Env):
             v.qfrc_bias,
             v.qfrc_applied,
             arm.torque_limit,
+            extra_jac,
+            extra_err,
         ):
             raise ValueError("action contains NaN or inf")
         self._physics()
