@@ -28,14 +28,19 @@ def _batched(kernel, a: np.ndarray) -> np.ndarray:
 
 
 @_jit
+def _sagittal(thigh, calf):
+    """Foot position in the thigh's x-z plane (before the hip roll)."""
+    return -L1 * np.sin(thigh) - L2 * np.sin(thigh + calf), -L1 * np.cos(thigh) - L2 * np.cos(thigh + calf)
+
+
+@_jit
 def fk_kernel(q):
     """Compiled FK on (N, 4, 3) joint angles."""
     out = np.empty_like(q)
     for n in range(q.shape[0]):
         for k in range(4):
             hip, thigh, calf = q[n, k, 0], q[n, k, 1], q[n, k, 2]
-            x = -L1 * np.sin(thigh) - L2 * np.sin(thigh + calf)
-            zs = -L1 * np.cos(thigh) - L2 * np.cos(thigh + calf)
+            x, zs = _sagittal(thigh, calf)
             c, s = np.cos(hip), np.sin(hip)
             out[n, k, 0] = x + HIP_ORIGINS[k, 0]
             out[n, k, 1] = c * LATERAL[k] - s * zs + HIP_ORIGINS[k, 1]
@@ -69,8 +74,7 @@ def jacobian_kernel(q):
     for n in range(q.shape[0]):
         for k in range(4):
             hip, thigh, calf = q[n, k, 0], q[n, k, 1], q[n, k, 2]
-            x = -L1 * np.sin(thigh) - L2 * np.sin(thigh + calf)
-            zs = -L1 * np.cos(thigh) - L2 * np.cos(thigh + calf)
+            x, zs = _sagittal(thigh, calf)
             c, s = np.cos(hip), np.sin(hip)
             dz_dt, dz_dc = -x, L2 * np.sin(thigh + calf)
             y = c * LATERAL[k] - s * zs
