@@ -8,7 +8,8 @@ frames and contact phases of that cell's episodes; l_ter per type follows from t
 per-level success and E_v. With ``--workspace`` the reach tests run on quasi-level
 ground: targets drawn from the FCP sphere, each commanded for 1.5 s and held 1.5 s,
 standing (V_w^s) and walking (V_w^w); a target counts as reached when, during the last
-0.5 s, E_eep <= 0.03 m and E_eeo <= 0.2 rad with no arm contact.
+0.5 s, E_eep <= 0.03 m and E_eeo <= 0.2 rad with no arm contact. ``--bottle N`` tries N
+standing grasps 0.10 m above the ground in front, gripper down (the paper's bottle).
 
 Writes ``metrics.json`` and ``metrics.md`` into ``--out``.
 """
@@ -111,8 +112,31 @@ def _arm_geoms(model: mujoco.MjModel) -> np.ndarray:
     return np.flatnonzero(np.isin(model.geom_bodyid, bodies))
 
 
-def reach_test(policy_name: str, n_targets: int, seed: int, walking: bool, level: int = 0) -> dict[str, float]:
-    """V_w (standing or walking) on quasi-level ground from ``n_targets`` FCP-sphere targets."""
+BOTTLE_HEIGHT = 0.10  # m: the paper's bottle on the ground
+BOTTLE_AHEAD, BOTTLE_SIDE = (0.55, 0.85), (-0.25, 0.25)  # m from the base, heading frame
+
+
+def sphere_target(env: B2Z1Env, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+    """A target of the training distribution: drawn by the env's FCP-sphere sampler."""
+    goal = env.goal_sampler.sample(rng, env.g_pos, env.g_rot, env.base_pos, env.base_rot, env.ee_pos, env.ee_rot)
+    return env.g_pos + env.g_rot @ goal.end_pos, env.g_rot @ mat_from_quat(goal.end_quat)
+
+
+def bottle_target(env: B2Z1Env, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+    """A grasp 0.10 m above the ground in front of the robot, the gripper pointing down."""
+    c, s = np.cos(env.yaw), np.sin(env.yaw)
+    ahead, side = rng.uniform(*BOTTLE_AHEAD), rng.uniform(*BOTTLE_SIDE)
+    x, y = env.base_pos[0] + c * ahead - s * side, env.base_pos[1] + s * ahead + c * side
+    pos = np.array([x, y, env.course.height(x, y) + BOTTLE_HEIGHT])
+    down = np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]])  # EE x axis along -z
+    return pos, np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]) @ down
+
+
+def reach_test(
+    policy_name: str, n_targets: int, seed: int, walking: bool, level: int = 0, target_fn=sphere_target
+) -> dict[str, float]:
+    """Reach tests on quasi-level ground, standing or walking; V_w from the reached targets
+    (``target_fn``: FCP-sphere targets by default, or ``bottle_target``)."""
     env = B2Z1Env(EnvConfig(terrain="flat", level=level, base_command_interval_s=3600.0, episode_length_s=3600.0))
     policy = make_policy(policy_name, env.course)
     arm_geoms = _arm_geoms(env.model)
@@ -131,8 +155,7 @@ def reach_test(policy_name: str, n_targets: int, seed: int, walking: bool, level
             command = sample_base_command(rng)
         env.set_base_command(command)
         s_pos, s_rot = sampling_frame(env.g_pos, env.g_rot)
-        goal = env.goal_sampler.sample(rng, env.g_pos, env.g_rot, env.base_pos, env.base_rot, env.ee_pos, env.ee_rot)
-        goal_pos_w, goal_rot_w = env.g_pos + env.g_rot @ goal.end_pos, env.g_rot @ mat_from_quat(goal.end_quat)
+        goal_pos_w, goal_rot_w = target_fn(env, rng)
         env.set_ee_goal(goal_pos_w, goal_rot_w, REACH_MOVE_S, REACH_HOLD_S)
         target_s = s_rot.T @ (goal_pos_w - s_pos)
         hit, touched = False, False
@@ -186,6 +209,8 @@ def _markdown(results: dict) -> str:
             f"V_w^s = {results['V_w_s']['volume']:.3f} m^3 ({results['V_w_s']['reached']}/{results['V_w_s']['targets']})",
         ]
         lines += [f"V_w^w = {results['V_w_w']['volume']:.3f} m^3 ({results['V_w_w']['reached']}/{results['V_w_w']['targets']})"]
+    if "bottle" in results:
+        lines += ["", f"grasps 0.10 m above the ground reached: {results['bottle']['reached']}/{results['bottle']['targets']}"]
     return "\n".join(lines) + "\n"
 
 
@@ -199,6 +224,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--targets-per-episode", type=int, default=10, help="EE goals per episode (default 10, 3 s each)")
     parser.add_argument("--workspace", action="store_true", help="also run the reach tests for V_w^s and V_w^w")
     parser.add_argument("--targets", type=int, default=1000, help="reach-test targets (default 1000)")
+    parser.add_argument("--bottle", type=int, default=0, help="also try N standing grasps 0.10 m above the ground")
     parser.add_argument("--out", required=True, help="output folder for metrics.json and metrics.md")
     args = parser.parse_args(argv)
     try:
@@ -208,6 +234,8 @@ def main(argv: list[str] | None = None) -> int:
         if any(t not in TERRAIN_TYPES for t in terrains):
             raise ValueError(f"--terrain {args.terrain!r} is unknown; allowed: mix, {', '.join(TERRAIN_TYPES)}")
         levels = _parse_levels(args.levels)
+        if args.bottle < 0:
+            raise ValueError(f"--bottle {args.bottle} is out of range; allowed: >= 0")
         for name in ("episodes", "targets_per_episode", "targets"):
             if getattr(args, name) < 1:
                 raise ValueError(f"--{name.replace('_', '-')} {getattr(args, name)} is out of range; allowed: >= 1")
@@ -240,6 +268,8 @@ def main(argv: list[str] | None = None) -> int:
     if args.workspace:
         results["V_w_s"] = reach_test(args.policy, args.targets, args.seed, walking=False)
         results["V_w_w"] = reach_test(args.policy, args.targets, args.seed + 1, walking=True)
+    if args.bottle:
+        results["bottle"] = reach_test(args.policy, args.bottle, args.seed + 2, walking=False, target_fn=bottle_target)
     (out / "metrics.json").write_text(json.dumps(results, indent=2))
     (out / "metrics.md").write_text(_markdown(results))
     print(f"tawbc-eval: wrote {out / 'metrics.json'} and {out / 'metrics.md'}")

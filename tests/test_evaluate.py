@@ -13,7 +13,7 @@ from tawbc_data.evaluate import main
 def test_eval_writes_the_papers_metrics(tmp_path):
     out = tmp_path / "ev"
     code = main(["--policy", "wbc", "--terrain", "flat", "--levels", "0-1", "--episodes", "2", "--targets-per-episode", "1",
-                 "--workspace", "--targets", "8", "--out", str(out)])  # fmt: skip
+                 "--workspace", "--targets", "8", "--bottle", "3", "--out", str(out)])  # fmt: skip
     assert code == 0
     result = json.loads((out / "metrics.json").read_text())
     cell = result["cells"]["flat"]["0"]
@@ -21,6 +21,7 @@ def test_eval_writes_the_papers_metrics(tmp_path):
         assert key in cell and cell[key] >= 0
     assert cell["episodes"] == 2 and result["l_ter"]["flat"] in (-1, 0, 1)
     assert result["V_w_s"]["targets"] == 8 and result["V_w_s"]["volume"] >= 0
+    assert result["bottle"]["targets"] == 3 and 0 <= result["bottle"]["reached"] <= 3
     assert "| flat | 0 |" in (out / "metrics.md").read_text()
 
 
