@@ -101,10 +101,6 @@ class Trot:
         self._was_stance = np.ones(4, dtype=np.bool_)
         self._started = np.zeros(1, dtype=np.bool_)
 
-    def ground_plane(self) -> tuple[np.ndarray, float]:
-        """(normal, offset) of the plane through the latest touchdown points."""
-        return fit_plane(self._touchdown)
-
     def targets(self, priv: dict, command: np.ndarray, phase: float, posture: BodyPosture, q_leg: np.ndarray) -> np.ndarray:
         """12 leg joint targets (rad) for this control step."""
         return _trot_step(

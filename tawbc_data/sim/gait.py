@@ -30,12 +30,6 @@ class GaitClock:
         """g_t, shape (5,)."""
         return clock_signal(self.phase)
 
-    def desired_contact(self, standing: bool) -> np.ndarray:
-        """Per foot: should it be in stance now."""
-        if standing:
-            return np.ones(4, dtype=bool)
-        return self.foot_phases() < DUTY_FACTOR
-
 
 @numba.njit(cache=True)
 def clock_signal(phase: float) -> np.ndarray:

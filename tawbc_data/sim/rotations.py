@@ -1,6 +1,6 @@
 """Small rotation helpers. Quaternions are (w, x, y, z), MuJoCo's order; rpy is ZYX
 (R = Rz(yaw) Ry(pitch) Rx(roll)). Libraries that use (x, y, z, w) convert at their
-boundary with ``wxyz_to_xyzw``.
+boundary.
 
 They run on every env step on 3-vectors and 3 x 3 matrices, where numpy's per-call
 overhead is many times the arithmetic, so they are compiled with numba
@@ -111,7 +111,3 @@ def slerp(q0: np.ndarray, q1: np.ndarray, t: float) -> np.ndarray:
         return q / np.sqrt(np.sum(q * q))
     theta = np.arccos(dot)
     return (np.sin((1 - t) * theta) * q0 + np.sin(t * theta) * q1) / np.sin(theta)
-
-
-def wxyz_to_xyzw(q: np.ndarray) -> np.ndarray:
-    return np.asarray(q)[..., [1, 2, 3, 0]]

@@ -54,7 +54,6 @@ def _grid_offsets() -> np.ndarray:
 
 
 RING_OFFSETS = _ring_offsets()  # (50, 2) in the heading frame, ring by ring, theta ascending
-RING_OF_POINT = np.repeat(np.arange(len(RING_COUNTS)), RING_COUNTS)
 GRID_OFFSETS = _grid_offsets()  # (200, 2)
 NOMINAL_HEIGHT = default_standing_height()
 
