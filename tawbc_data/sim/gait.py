@@ -23,9 +23,6 @@ class GaitClock:
     def advance(self, dt: float) -> None:
         self.phase = (self.phase + dt / GAIT_PERIOD) % 1.0
 
-    def foot_phases(self) -> np.ndarray:
-        return (self.phase + FOOT_PHASE_OFFSETS) % 1.0
-
     def signal(self) -> np.ndarray:
         """g_t, shape (5,)."""
         return clock_signal(self.phase)
