@@ -10,11 +10,13 @@ STAMP := $(VENV)/.installed
 setup: $(STAMP)
 
 # the CPU build of torch goes in first: a torch pulled in unpinned is a CUDA build of several GB
-$(STAMP): pyproject.toml
+$(STAMP): pyproject.toml tests/requirements/lerobot-nodeps.txt tests/requirements/lerobot-deps.txt
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
 	$(PY) -m pip install --quiet torch==2.13.0
-	$(PY) -m pip install --quiet -e ".[dev]"
+	$(PY) -m pip install --quiet -e ".[dev,ray]"
+	$(PY) -m pip install --quiet --no-deps -r tests/requirements/lerobot-nodeps.txt
+	$(PY) -m pip install --quiet -r tests/requirements/lerobot-deps.txt
 	touch $(STAMP)
 
 # the main job at the small embedded default scale
@@ -31,6 +33,8 @@ test-fast: $(STAMP)
 bench: $(STAMP)
 	$(PY) benchmarks/env_step.py
 	$(PY) benchmarks/height_query.py
+	$(PY) benchmarks/experts.py
+	$(PY) benchmarks/dataset_io.py
 
 lint: $(STAMP)
 	$(VENV)/bin/ruff check .

@@ -22,3 +22,16 @@ def course_and_model(kind: str | None = None, level: int = 0, seed: int = 0) -> 
 @pytest.fixture(scope="session")
 def full_course():
     return course_and_model()
+
+
+SMALL_RUN = {"terrain": "mix", "levels": (0, 4), "seed": 3, "episode_length_s": 2.0}
+
+
+@pytest.fixture(scope="session")
+def small_dataset(tmp_path_factory):
+    """Three short wbc-driven episodes on the course mix (FCP goals), collected once per session."""
+    from tawbc_data.collect import CollectConfig, collect
+
+    root = tmp_path_factory.mktemp("rollouts") / "wbc"
+    collect(CollectConfig(driver="wbc", **SMALL_RUN), root, episodes=3, progress=False)
+    return root

@@ -209,7 +209,7 @@ class B2Z1Env(gym.Env):
             }
         )
         self.goal_sampler = EEGoalSampler(self.config.goal_sampling, self.course.height, self.arm, self.config.ee_goal_interval_s)
-        self._episode_steps = round(self.config.episode_length_s / CONTROL_DT)
+        self.max_steps = round(self.config.episode_length_s / CONTROL_DT)
         self._spawn_tiles = [
             t
             for t in self.course.tiles
@@ -358,7 +358,7 @@ class B2Z1Env(gym.Env):
         self.reward_terms = self._reward_terms()
         fell = self._fell()
         terminated = fell or unstable
-        truncated = not terminated and (self.steps >= self._episode_steps or self._off_course)
+        truncated = not terminated and (self.steps >= self.max_steps or self._off_course)
         info = self._info(unstable=unstable)
         info["fall"] = fell
         return self._observation(), float(self.reward_terms @ WEIGHT_VECTOR), terminated, truncated, info

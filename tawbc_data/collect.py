@@ -1,0 +1,401 @@
+"""tawbc-collect: expert rollouts as a LeRobot v3.0 dataset, every frame labelled by both experts.
+
+One policy drives (an expert or a baseline); pi_s (``wbc``) and pi_l (``loco``) label every
+frame it visits, whichever drives. The executed action is the driver's mean plus slowly
+varying exploration noise (an Ornstein-Uhlenbeck process, logged per frame): noise of about
+0.05 rad in the applied targets, with the clean expert means kept as labels, is what made
+behaviour cloning work. Episode i is fully determined by (--seed, i): its terrain, level,
+env seed and noise, so the dataset is the same for any number of workers, and --resume
+after a kill continues exactly where the last committed episode left off.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import importlib.metadata
+import os
+import platform
+import sys
+import time
+from collections.abc import Callable, Iterator
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from dataclasses import dataclass
+from multiprocessing import get_context
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from tawbc_data.dataset import features as F
+from tawbc_data.dataset.episode import EpisodeBuffer
+from tawbc_data.dataset.meta import DatasetError
+from tawbc_data.experts import POLICY_NAMES, make_policy
+from tawbc_data.experts.protocol import batch_obs
+from tawbc_data.sim.env import B2Z1Env, EnvConfig
+from tawbc_data.sim.mjcf import CONTROL_DT, mjcf_hash
+from tawbc_data.sim.terrain import NUM_LEVELS, TERRAIN_TYPES
+
+LABELLERS = ("wbc", "loco")  # pi_s and pi_l label every frame
+# The EE goals each expert was trained with (the paper: FCP sphere for pi_s, FK of random
+# arm configurations for pi_l), and the terrain it collects on by default.
+GOAL_SAMPLING = {"wbc": "fcp", "blind-wbc": "fcp", "loco": "arm_config", "blind-loco": "arm_config"}
+DEFAULT_TERRAIN = {"wbc": "flat", "blind-wbc": "flat", "loco": "mix", "blind-loco": "mix"}
+DEFAULT_NOISE_RAD, DEFAULT_NOISE_TAU = 0.05, 0.5
+ROBOT_TYPE = "unitree_b2_z1"
+
+
+@dataclass(frozen=True)
+class CollectConfig:
+    """What determines the episodes of a collection run (stored in meta/tawbc.json)."""
+
+    driver: str
+    terrain: str = "mix"  # "mix" (all six types) or one type
+    levels: tuple[int, int] = (0, NUM_LEVELS - 1)
+    seed: int = 0
+    episode_length_s: float = 20.0
+    action_noise: float = DEFAULT_NOISE_RAD  # rad, stationary std of the noise on the joint targets
+    noise_tau: float = DEFAULT_NOISE_TAU  # s, its correlation time
+    exteroception: str = "rings"
+
+    def __post_init__(self):
+        if self.driver not in POLICY_NAMES:
+            raise ValueError(f"driver {self.driver!r} is unknown; allowed: {', '.join(POLICY_NAMES)}")
+        if self.terrain != "mix" and self.terrain not in TERRAIN_TYPES:
+            raise ValueError(f"terrain {self.terrain!r} is unknown; allowed: mix, {', '.join(TERRAIN_TYPES)}")
+        lo, hi = self.levels
+        if not 0 <= lo <= hi < NUM_LEVELS:
+            raise ValueError(f"levels {lo}-{hi} are out of range; allowed: A-B with 0 <= A <= B <= {NUM_LEVELS - 1}")
+        if self.seed < 0:
+            raise ValueError(f"seed {self.seed} is out of range; allowed: >= 0")
+        if not 0.0 <= self.action_noise <= 0.5:
+            raise ValueError(f"action noise {self.action_noise} rad is out of range; allowed: 0 to 0.5")
+        if not CONTROL_DT <= self.noise_tau <= 60.0:
+            raise ValueError(f"noise correlation time {self.noise_tau} s is out of range; allowed: {CONTROL_DT} to 60")
+        self.env_config(TERRAIN_TYPES[0], 0)  # validates episode_length_s and exteroception
+
+    def env_config(self, terrain: str, level: int) -> EnvConfig:
+        return EnvConfig(
+            terrain=terrain,
+            level=level,
+            goal_sampling=GOAL_SAMPLING[self.driver],
+            episode_length_s=self.episode_length_s,
+            exteroception=self.exteroception,
+        )
+
+    def as_json(self) -> dict:
+        return {**dataclasses.asdict(self), "levels": list(self.levels)}
+
+
+@dataclass(frozen=True)
+class EpisodeSpec:
+    index: int
+    seed: int  # env reset seed
+    terrain: str
+    level: int
+
+
+def plan_episode(config: CollectConfig, index: int) -> EpisodeSpec:
+    """Episode ``index`` of the run: a function of (seed, index) alone."""
+    rng = np.random.default_rng([config.seed, index])
+    terrain = config.terrain if config.terrain != "mix" else TERRAIN_TYPES[int(rng.integers(len(TERRAIN_TYPES)))]
+    level = int(rng.integers(config.levels[0], config.levels[1] + 1))
+    return EpisodeSpec(index, int(rng.integers(2**31)), terrain, level)
+
+
+class ActionNoise:
+    """Ornstein-Uhlenbeck noise in action units: std ``sigma``, correlation time ``tau``."""
+
+    def __init__(self, sigma: float, tau: float, rng: np.random.Generator, dim: int = 12):
+        self.a = float(np.exp(-CONTROL_DT / tau))
+        self.sigma, self.rng = sigma, rng
+        self.x = rng.normal(0.0, sigma, dim) if sigma > 0 else np.zeros(dim)
+
+    def step(self) -> np.ndarray:
+        out = self.x.copy()
+        if self.sigma > 0:
+            self.x = self.a * self.x + np.sqrt(1.0 - self.a**2) * self.rng.normal(0.0, self.sigma, self.x.shape)
+        return out
+
+
+@dataclass
+class EpisodeResult:
+    spec: EpisodeSpec
+    columns: dict[str, np.ndarray]
+    task: str
+    meta: dict
+
+
+def task_name(driver: str, terrain: str, level: int) -> str:
+    return f"{driver} drives on {terrain} level {level}"
+
+
+def run_episode(config: CollectConfig, spec: EpisodeSpec) -> EpisodeResult:
+    """Simulate one episode; the driver acts, both experts label every frame."""
+    env = B2Z1Env(config.env_config(spec.terrain, spec.level))
+    experts = {name: make_policy(name, env.course) for name in LABELLERS}
+    driver = experts.get(config.driver) or make_policy(config.driver, env.course)
+    noise = ActionNoise(config.action_noise / env.config.action_scale, config.noise_tau, np.random.default_rng([spec.seed, 7]))
+    feats = F.features(config.exteroception)
+    buf = EpisodeBuffer(feats, env.max_steps)
+    terrain_index = TERRAIN_TYPES.index(spec.terrain)
+    obs, info = env.reset(seed=spec.seed)
+    for policy in {id(p): p for p in (*experts.values(), driver)}.values():
+        policy.reset(1)
+    d = env.data
+    while True:
+        batch = batch_obs([obs])
+        labels = {name: p.act(batch, [info]) for name, p in experts.items()}
+        mean = labels[config.driver][0][0] if config.driver in labels else driver.act(batch, [info])[0][0]
+        eps = noise.step()
+        frame = {
+            F.OBS_STATE: obs["proprio"],
+            F.OBS_EXTERO: obs["extero"].reshape(-1),
+            F.GATE: info["gate"],
+            F.ACTION: mean + eps,
+            F.ACTION_MEAN: mean,
+            F.ACTION_NOISE: eps,
+            F.BASE_COMMAND: info["base_command"],
+            F.EE_GOAL_WORLD: np.concatenate([info["ee_goal_pos"], info["ee_goal_quat"]]),
+            F.EE_GOAL_FRAME: np.concatenate([env.goal.end_pos, env.goal.end_quat]),
+            F.EE_POSE: np.concatenate([info["ee_pos"], info["ee_quat"]]),
+            F.FCP: np.append(info["fcp_normal"], info["fcp_offset"]),
+            F.BASE_POSE: np.concatenate([info["base_pos"], info["base_quat"]]),
+            F.BASE_VEL: np.concatenate([info["base_lin_vel"], info["base_ang_vel"]]),
+            F.FOOT_POS: info["foot_pos"].reshape(-1),
+            F.CONTACT: info["contact"],
+            F.CONTACT_FORCE: info["contact_forces"].reshape(-1),
+            F.TERRAIN_TYPE: terrain_index,
+            F.TERRAIN_LEVEL: spec.level,
+            F.PHYSICS: (info["friction"], info["payload"], info["motor_strength"]),
+            F.QPOS: d.qpos.copy(),  # the step below moves d in place
+            F.QVEL: d.qvel.copy(),
+        }
+        for name, (m, s) in labels.items():
+            frame[F.LABEL_MEAN[name]], frame[F.LABEL_STD[name]] = m[0], s[0]
+        obs, reward, terminated, truncated, info = env.step(mean + eps)
+        frame[F.REWARD] = reward
+        frame[F.REWARD_TERMS] = env.reward_terms
+        frame[F.DONE] = terminated or truncated
+        frame[F.TERMINATED] = terminated
+        frame[F.TRUNCATED] = truncated
+        buf.add(frame)
+        if terminated or truncated:
+            break
+    meta = {
+        "seed": spec.seed,
+        "driver": config.driver,
+        "terrain": spec.terrain,
+        "level": spec.level,
+        "fell": bool(terminated),
+        "mjcf_sha256": mjcf_hash(env.course),
+        "physics": env.physics_params,
+    }
+    return EpisodeResult(spec, buf.columns(), task_name(config.driver, spec.terrain, spec.level), meta)
+
+
+def dataset_meta(config: CollectConfig) -> dict:
+    """The dataset-level part of meta/tawbc.json."""
+    env_config = dataclasses.asdict(config.env_config(TERRAIN_TYPES[0], 0))
+    for per_episode in ("terrain", "level", "seed"):
+        env_config.pop(per_episode)
+    versions = {"python": platform.python_version(), "mujoco": mujoco.__version__, "numpy": np.__version__}
+    for package in ("tawbc", "pyarrow", "torch"):
+        try:
+            versions[package] = importlib.metadata.version(package)
+        except importlib.metadata.PackageNotFoundError:
+            versions[package] = None
+    return {"fps": F.FPS, "robot_type": ROBOT_TYPE, "env_config": env_config, "collect": config.as_json(), "versions": versions}
+
+
+# ---------------------------------------------------------------------- runners
+def run_local(config: CollectConfig, indices: list[int], workers: int) -> Iterator[EpisodeResult]:
+    """Episodes in index order, simulated by ``workers`` processes (1: in this process)."""
+    if workers == 1:
+        for i in indices:
+            yield run_episode(config, plan_episode(config, i))
+        return
+    with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn")) as pool:
+        submit = lambda i: pool.submit(run_episode, config, plan_episode(config, i))  # noqa: E731
+        yield from _in_order(submit, indices, 2 * workers, _futures_wait)
+
+
+def _futures_wait(pending):
+    done, _ = wait(pending, return_when=FIRST_COMPLETED)
+    return [(f, f.result()) for f in done]
+
+
+def _in_order(submit: Callable, indices: list[int], window: int, wait_some: Callable) -> Iterator[EpisodeResult]:
+    """Keep ``window`` episodes in flight; yield results strictly in index order."""
+    todo = list(indices)
+    pending: dict = {}
+    ready: dict[int, EpisodeResult] = {}
+    for expected in indices:
+        while todo and len(pending) + len(ready) < window:
+            i = todo.pop(0)
+            pending[submit(i)] = i
+        while expected not in ready:
+            for handle, result in wait_some(list(pending)):
+                ready[pending.pop(handle)] = result
+        yield ready.pop(expected)
+
+
+def run_ray(config: CollectConfig, indices: list[int], workers: int, address: str | None) -> Iterator[EpisodeResult]:
+    """The same episodes as tasks on a Ray cluster (a local one, on loopback, without ADDRESS).
+
+    A task whose worker dies is retried by Ray; the collector commits each index once."""
+    import ray
+
+    if not ray.is_initialized():
+        if address:
+            ray.init(address=address, include_dashboard=False, log_to_driver=False)
+        else:
+            os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")
+            ray.init(num_cpus=workers, include_dashboard=False, _node_ip_address="127.0.0.1", log_to_driver=False)
+    task = ray.remote(max_retries=5, retry_exceptions=False)(run_episode)
+
+    def wait_some(pending):
+        done, _ = ray.wait(pending, num_returns=1)
+        return [(ref, ray.get(ref)) for ref in done]
+
+    yield from _in_order(lambda i: task.remote(config, plan_episode(config, i)), indices, 2 * workers, wait_some)
+
+
+# ---------------------------------------------------------------------- CLI
+def _parse_levels(text: str) -> tuple[int, int]:
+    try:
+        lo, _, hi = text.partition("-")
+        return int(lo), int(hi or lo)
+    except ValueError:
+        raise ValueError(f"--levels {text!r} is invalid; allowed: A or A-B with 0 <= A <= B <= {NUM_LEVELS - 1}") from None
+
+
+def _parse_noise(text: str) -> tuple[float, float]:
+    try:
+        scale, _, tau = text.partition(":")
+        return float(scale), float(tau) if tau else DEFAULT_NOISE_TAU
+    except ValueError:
+        raise ValueError(f"--action-noise {text!r} is invalid; allowed: SCALE or SCALE:TAU (rad, s)") from None
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="tawbc-collect", description=__doc__.split("\n\n")[0])
+    p.add_argument("--expert", required=True, metavar="NAME", help=f"the driving policy: one of {', '.join(POLICY_NAMES)}")
+    p.add_argument("--episodes", type=int, required=True, help="episodes the dataset holds when done (with --resume: in total)")
+    p.add_argument("--out", help="dataset folder (default rollouts/<expert>)")
+    p.add_argument("--terrain", help="a terrain type or 'mix' (default: flat for wbc experts, mix for loco ones)")
+    p.add_argument("--levels", default=f"0-{NUM_LEVELS - 1}", help="terrain levels A or A-B, drawn uniformly per episode")
+    p.add_argument("--seed", type=int, default=0, help="run seed: episode i depends on (seed, i) only")
+    p.add_argument("--episode-seconds", type=float, default=20.0, help="episode length in s (default 20)")
+    p.add_argument(
+        "--action-noise",
+        default=f"{DEFAULT_NOISE_RAD}:{DEFAULT_NOISE_TAU}",
+        metavar="SCALE[:TAU]",
+        help="exploration noise on the driver's joint targets: std in rad, correlation time in s "
+        "(default %(default)s; 0 for none)",
+    )
+    p.add_argument("--workers", type=int, default=1, help="local processes simulating episodes (default 1)")
+    p.add_argument(
+        "--ray", nargs="?", const="", default=None, metavar="ADDRESS", help="run on Ray: a local cluster on loopback, or ADDRESS"
+    )
+    p.add_argument("--mcap", action="store_true", help="also write one MCAP log per episode (Foxglove schemas) under <out>/mcap/")
+    p.add_argument("--resume", action="store_true", help="continue an existing dataset of this run up to --episodes")
+    return p
+
+
+def config_from_args(args: argparse.Namespace) -> CollectConfig:
+    if args.expert not in POLICY_NAMES:
+        raise ValueError(f"--expert {args.expert!r} is unknown; allowed: {', '.join(POLICY_NAMES)}")
+    if args.episodes < 1:
+        raise ValueError(f"--episodes {args.episodes} is out of range; allowed: >= 1")
+    if args.workers < 1:
+        raise ValueError(f"--workers {args.workers} is out of range; allowed: >= 1")
+    noise, tau = _parse_noise(args.action_noise)
+    return CollectConfig(
+        driver=args.expert,
+        terrain=args.terrain or DEFAULT_TERRAIN[args.expert],
+        levels=_parse_levels(args.levels),
+        seed=args.seed,
+        episode_length_s=args.episode_seconds,
+        action_noise=noise,
+        noise_tau=tau,
+    )
+
+
+def collect(
+    config: CollectConfig,
+    out: Path,
+    episodes: int,
+    workers: int = 1,
+    ray_address: str | None = None,
+    resume: bool = False,
+    mcap: bool = False,
+    progress: bool = True,
+) -> dict:
+    """Fill the dataset at ``out`` up to ``episodes`` episodes; returns a summary."""
+    from tqdm import tqdm
+
+    from tawbc_data.dataset.writer import DatasetWriter
+
+    meta = dataset_meta(config)
+    if (out / "meta" / "info.json").exists() and not resume:
+        raise DatasetError(f"{out}: a dataset is already there; pass --resume to continue it, or choose another --out")
+    with DatasetWriter(out, F.features(config.exteroception), meta) as writer:
+        if resume and writer.meta.get("collect") != meta["collect"]:
+            raise DatasetError(
+                f"{out / 'meta/tawbc.json'}: collected with {writer.meta.get('collect')}, not this run's settings; "
+                "--resume needs the same options"
+            )
+        start = writer.total_episodes
+        indices = list(range(start, episodes))
+        if ray_address is not None:
+            results = run_ray(config, indices, workers, ray_address or None)
+        else:
+            results = run_local(config, indices, workers)
+        frames = falls = 0
+        t0 = time.perf_counter()
+        bar = tqdm(total=episodes, initial=start, unit="ep", disable=not progress, file=sys.stderr, dynamic_ncols=True)
+        for result in results:
+            writer.append_episode(result.columns, result.task, result.meta)
+            if mcap:
+                from tawbc_data.dataset.mcap_log import write_episode_mcap
+
+                write_episode_mcap(out, writer.total_episodes - 1, result)
+            frames += len(result.columns[F.ACTION])
+            falls += result.meta["fell"]
+            rate = frames / max(time.perf_counter() - t0, 1e-9)
+            bar.set_postfix_str(f"{rate:.0f} frames/s, {falls} falls")
+            bar.update(1)
+        bar.close()
+        return {
+            "dataset": str(out),
+            "episodes": writer.total_episodes,
+            "new_episodes": len(indices),
+            "new_frames": frames,
+            "falls": falls,
+            "frames_per_s": frames / max(time.perf_counter() - t0, 1e-9),
+        }
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        config = config_from_args(args)
+    except ValueError as err:
+        print(f"tawbc-collect: error: {err}", file=sys.stderr)
+        return 2
+    out = Path(args.out or Path("rollouts") / args.expert)
+    try:
+        s = collect(config, out, args.episodes, args.workers, args.ray, args.resume, args.mcap)
+    except DatasetError as err:
+        print(f"tawbc-collect: error: {err}", file=sys.stderr)
+        return 1
+    print(
+        f"tawbc-collect: {s['dataset']}: {s['episodes']} episodes ({s['new_episodes']} new, {s['new_frames']} frames, "
+        f"{s['falls']} falls, {s['frames_per_s']:.0f} frames/s)"
+    )
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,92 @@
+"""tawbc-collect: what every frame holds, determinism, resume, and the CLI's errors."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import pytest
+from conftest import SMALL_RUN
+
+from tawbc_data.collect import CollectConfig, collect, main, plan_episode
+from tawbc_data.dataset import features as F
+from tawbc_data.dataset import load
+from tawbc_data.sim.env import B2Z1Env
+from tawbc_data.sim.terrain import TERRAIN_TYPES
+
+
+def test_frames_hold_the_driver_action_noise_and_both_labels(small_dataset):
+    fr = load(small_dataset)
+    assert len(fr.episode_length) == 3
+    np.testing.assert_array_equal(fr[F.ACTION_MEAN], fr[F.LABEL_MEAN["wbc"]])  # wbc drives
+    np.testing.assert_allclose(fr[F.ACTION], fr[F.ACTION_MEAN] + fr[F.ACTION_NOISE], atol=1e-6)
+    # pi_l labels the same states differently (pi_s bends the base toward the EE goal)
+    assert np.abs(fr[F.LABEL_MEAN["wbc"]] - fr[F.LABEL_MEAN["loco"]]).max() > 0.01
+    assert (fr[F.LABEL_STD["wbc"]] > 0).all() and (fr[F.LABEL_STD["loco"]] > 0).all()
+    # the noise varies slowly: an OU process with tau 0.5 s has lag-1 correlation exp(-0.02 / 0.5)
+    n = fr[F.ACTION_NOISE][: fr.episode_length[0]]
+    lag1 = np.corrcoef(n[:-1].ravel(), n[1:].ravel())[0, 1]
+    assert lag1 > 0.9
+    assert 0.05 < n.std() < 0.4  # 0.05 rad / action scale 0.25 = 0.2 action units
+    # one done flag per episode, on its last frame
+    ends = fr.episode_start + fr.episode_length - 1
+    assert np.flatnonzero(fr[F.DONE]).tolist() == ends.tolist()
+    # the proprioceptive observation carries the previous executed action
+    last = fr[F.OBS_STATE][1 : fr.episode_length[0], 41:53]
+    np.testing.assert_allclose(last, fr[F.ACTION][: fr.episode_length[0] - 1], atol=1e-6)
+
+
+def test_a_frame_restores_from_its_simulator_state(small_dataset):
+    fr = load(small_dataset)
+    meta = fr.episode_meta[1]
+    row = fr.episode_start[1] + 30
+    env = B2Z1Env(CollectConfig(driver="wbc", **SMALL_RUN).env_config(meta["terrain"], meta["level"]))
+    env.reset(seed=meta["seed"])
+    env.data.qpos[:] = fr[F.QPOS][row]
+    env.data.qvel[:] = fr[F.QVEL][row]
+    mujoco.mj_forward(env.model, env.data)
+    foot = env.data.site_xpos[env._foot_sites].reshape(-1)
+    np.testing.assert_allclose(foot, fr[F.FOOT_POS][row], atol=1e-4)
+    np.testing.assert_allclose(fr[F.BASE_POSE][row], fr[F.QPOS][row][:7], atol=1e-6)
+    assert TERRAIN_TYPES[fr[F.TERRAIN_TYPE][row]] == meta["terrain"]
+    assert fr[F.TERRAIN_LEVEL][row] == meta["level"]
+
+
+def test_episode_plans_depend_on_seed_and_index_only():
+    config = CollectConfig(driver="wbc", **SMALL_RUN)
+    assert plan_episode(config, 5) == plan_episode(config, 5)
+    assert plan_episode(config, 5) != plan_episode(config, 6)
+    assert all(0 <= plan_episode(config, i).level <= 4 for i in range(50))
+    assert {plan_episode(config, i).terrain for i in range(60)} == set(TERRAIN_TYPES)
+
+
+def test_resume_continues_to_the_same_dataset(tmp_path, small_dataset):
+    config = CollectConfig(driver="wbc", **SMALL_RUN)
+    collect(config, tmp_path / "ds", episodes=1, progress=False)
+    summary = collect(config, tmp_path / "ds", episodes=3, resume=True, progress=False)
+    assert summary["new_episodes"] == 2
+    a, b = load(tmp_path / "ds"), load(small_dataset)
+    for name in a.columns:
+        np.testing.assert_array_equal(a[name], b[name], err_msg=name)
+
+
+def test_cli_errors(tmp_path, small_dataset, capsys):
+    assert main(["--expert", "nope", "--episodes", "1", "--out", str(tmp_path / "x")]) == 2
+    assert "--expert 'nope' is unknown" in capsys.readouterr().err
+    assert main(["--expert", "loco", "--episodes", "1", "--levels", "3-12", "--out", str(tmp_path / "x")]) == 2
+    assert main(["--expert", "loco", "--episodes", "1", "--action-noise", "a:b", "--out", str(tmp_path / "x")]) == 2
+    same = ["--expert", "wbc", "--terrain", "mix", "--levels", "0-4", "--seed", "3", "--episode-seconds", "2", "--episodes", "5"]
+    assert main([*same, "--out", str(small_dataset)]) == 1
+    assert "pass --resume" in capsys.readouterr().err
+    assert main([*same, "--seed", "9", "--resume", "--out", str(small_dataset)]) == 1
+    assert "--resume needs the same options" in capsys.readouterr().err
+    assert load(small_dataset).episode_length.size == 3  # nothing was added
+    assert not (tmp_path / "x").exists()
+
+
+@pytest.mark.slow
+def test_two_workers_write_the_same_dataset_as_one(tmp_path, small_dataset):
+    config = CollectConfig(driver="wbc", **SMALL_RUN)
+    collect(config, tmp_path / "ds", episodes=3, workers=2, progress=False)
+    a, b = load(tmp_path / "ds"), load(small_dataset)
+    for name in a.columns:
+        np.testing.assert_array_equal(a[name], b[name], err_msg=name)
