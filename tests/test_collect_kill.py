@@ -1,0 +1,60 @@
+"""SIGKILL of tawbc-collect at random moments leaves every committed episode and nothing else."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+from lerobot_compat import lerobot_dataset_class
+
+from tawbc_data.dataset import load
+
+TRIALS = 12
+ARGS = ["--expert", "wbc", "--terrain", "mix", "--levels", "0-3", "--seed", "11", "--episode-seconds", "1", "--episodes", "8"]
+
+
+def _collect(out, *extra) -> subprocess.Popen:
+    cmd = [sys.executable, "-m", "tawbc_data.collect", *ARGS, "--out", str(out), *extra]
+    return subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+
+
+@pytest.mark.slow
+def test_kills_at_random_moments_leave_a_loadable_prefix_that_resumes_exactly(tmp_path):
+    reference = tmp_path / "reference"
+    start = time.perf_counter()
+    assert _collect(reference).wait(timeout=300) == 0
+    duration = time.perf_counter() - start
+    ref = load(reference)
+    LeRobotDataset = lerobot_dataset_class()
+    rng = np.random.default_rng(0)
+    committed_counts = []
+    for trial in range(TRIALS):
+        out = tmp_path / f"trial{trial}"
+        proc = _collect(out)
+        time.sleep(rng.uniform(0.3, 1.0) * duration)
+        os.kill(proc.pid, signal.SIGKILL)
+        proc.wait()
+        if (out / "meta" / "info.json").exists():
+            got = load(out)
+            n_eps = len(got.episode_length)
+            n = len(got)
+            assert got.episode_length.tolist() == ref.episode_length[:n_eps].tolist()
+            for name in ref.columns:
+                np.testing.assert_array_equal(got[name], ref[name][:n], err_msg=f"trial {trial}: {name}")
+            lr = LeRobotDataset(f"local/trial{trial}", root=str(out.resolve()))
+            assert len(lr) == n and lr.num_episodes == n_eps
+            np.testing.assert_array_equal(lr[n - 1]["action"].numpy(), ref["action"][n - 1])
+        else:
+            n_eps = 0
+        committed_counts.append(n_eps)
+        assert _collect(out, "--resume").wait(timeout=300) == 0
+        resumed = load(out)
+        for name in ref.columns:
+            np.testing.assert_array_equal(resumed[name], ref[name], err_msg=f"trial {trial} resumed: {name}")
+    # the kills landed at different stages of the run
+    assert len(set(committed_counts)) >= 3, committed_counts
