@@ -21,7 +21,7 @@ import time
 from collections.abc import Callable, Iterator
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass
-from multiprocessing import get_context
+from multiprocessing import get_all_start_methods, get_context
 from pathlib import Path
 
 import mujoco
@@ -209,20 +209,74 @@ def dataset_meta(config: CollectConfig) -> dict:
 
 
 # ---------------------------------------------------------------------- runners
-def run_local(config: CollectConfig, indices: list[int], workers: int) -> Iterator[EpisodeResult]:
-    """Episodes in index order, simulated by ``workers`` processes (1: in this process)."""
-    if workers == 1:
-        for i in indices:
-            yield run_episode(config, plan_episode(config, i))
-        return
-    with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn")) as pool:
-        submit = lambda i: pool.submit(run_episode, config, plan_episode(config, i))  # noqa: E731
-        yield from _in_order(submit, indices, 2 * workers, _futures_wait)
+class LocalRunner:
+    """Episodes in index order, simulated here (1 worker) or by a pool of processes.
+
+    The pool forks where the platform can (start-up in milliseconds instead of the seconds a
+    fresh interpreter needs to import MuJoCo, numba and the experts), and its processes
+    start before the dataset writer exists: they hold neither its lock nor pyarrow threads.
+    """
+
+    def __init__(self, config: CollectConfig, workers: int):
+        self.config, self.workers, self.pool = config, workers, None
+        if workers > 1:
+            method = "fork" if "fork" in get_all_start_methods() else "spawn"
+            self.pool = ProcessPoolExecutor(max_workers=workers, mp_context=get_context(method))
+            for f in [self.pool.submit(os.getpid) for _ in range(workers)]:
+                f.result()
+
+    def results(self, indices: list[int]) -> Iterator[EpisodeResult]:
+        if self.pool is None:
+            for i in indices:
+                yield run_episode(self.config, plan_episode(self.config, i))
+            return
+
+        def submit(i):
+            return self.pool.submit(run_episode, self.config, plan_episode(self.config, i))
+
+        def wait_some(pending):
+            done, _ = wait(pending, return_when=FIRST_COMPLETED)
+            return [(f, f.result()) for f in done]
+
+        yield from _in_order(submit, indices, 2 * self.workers, wait_some)
+
+    def close(self) -> None:
+        if self.pool is not None:
+            self.pool.shutdown(cancel_futures=True)
 
 
-def _futures_wait(pending):
-    done, _ = wait(pending, return_when=FIRST_COMPLETED)
-    return [(f, f.result()) for f in done]
+class RayRunner:
+    """The same episodes as tasks on a Ray cluster: ``address``, or a local one on loopback.
+
+    A task whose worker dies is retried by Ray; the collector commits each index once, in order."""
+
+    def __init__(self, config: CollectConfig, workers: int, address: str | None):
+        import ray
+
+        self.config, self.workers, self.ray = config, workers, ray
+        self.started = not ray.is_initialized()
+        if self.started:
+            if address:
+                ray.init(address=address, include_dashboard=False, log_to_driver=False)
+            else:
+                os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")
+                ray.init(num_cpus=workers, include_dashboard=False, _node_ip_address="127.0.0.1", log_to_driver=False)
+        self.task = ray.remote(max_retries=5, retry_exceptions=False)(run_episode)
+
+    def results(self, indices: list[int]) -> Iterator[EpisodeResult]:
+        ray = self.ray
+
+        def wait_some(pending):
+            done, _ = ray.wait(pending, num_returns=1)
+            return [(ref, ray.get(ref)) for ref in done]
+
+        yield from _in_order(
+            lambda i: self.task.remote(self.config, plan_episode(self.config, i)), indices, 2 * self.workers, wait_some
+        )
+
+    def close(self) -> None:
+        if self.started:
+            self.ray.shutdown()
 
 
 def _in_order(submit: Callable, indices: list[int], window: int, wait_some: Callable) -> Iterator[EpisodeResult]:
@@ -238,27 +292,6 @@ def _in_order(submit: Callable, indices: list[int], window: int, wait_some: Call
             for handle, result in wait_some(list(pending)):
                 ready[pending.pop(handle)] = result
         yield ready.pop(expected)
-
-
-def run_ray(config: CollectConfig, indices: list[int], workers: int, address: str | None) -> Iterator[EpisodeResult]:
-    """The same episodes as tasks on a Ray cluster (a local one, on loopback, without ADDRESS).
-
-    A task whose worker dies is retried by Ray; the collector commits each index once."""
-    import ray
-
-    if not ray.is_initialized():
-        if address:
-            ray.init(address=address, include_dashboard=False, log_to_driver=False)
-        else:
-            os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")
-            ray.init(num_cpus=workers, include_dashboard=False, _node_ip_address="127.0.0.1", log_to_driver=False)
-    task = ray.remote(max_retries=5, retry_exceptions=False)(run_episode)
-
-    def wait_some(pending):
-        done, _ = ray.wait(pending, num_returns=1)
-        return [(ref, ray.get(ref)) for ref in done]
-
-    yield from _in_order(lambda i: task.remote(config, plan_episode(config, i)), indices, 2 * workers, wait_some)
 
 
 # ---------------------------------------------------------------------- CLI
@@ -333,48 +366,54 @@ def collect(
     progress: bool = True,
 ) -> dict:
     """Fill the dataset at ``out`` up to ``episodes`` episodes; returns a summary."""
-    from tqdm import tqdm
-
     from tawbc_data.dataset.writer import DatasetWriter
 
     meta = dataset_meta(config)
     if (out / "meta" / "info.json").exists() and not resume:
         raise DatasetError(f"{out}: a dataset is already there; pass --resume to continue it, or choose another --out")
-    with DatasetWriter(out, F.features(config.exteroception), meta) as writer:
-        if resume and writer.meta.get("collect") != meta["collect"]:
-            raise DatasetError(
-                f"{out / 'meta/tawbc.json'}: collected with {writer.meta.get('collect')}, not this run's settings; "
-                "--resume needs the same options"
-            )
-        start = writer.total_episodes
-        indices = list(range(start, episodes))
-        if ray_address is not None:
-            results = run_ray(config, indices, workers, ray_address or None)
-        else:
-            results = run_local(config, indices, workers)
-        frames = falls = 0
-        t0 = time.perf_counter()
-        bar = tqdm(total=episodes, initial=start, unit="ep", disable=not progress, file=sys.stderr, dynamic_ncols=True)
-        for result in results:
-            writer.append_episode(result.columns, result.task, result.meta)
-            if mcap:
-                from tawbc_data.dataset.mcap_log import write_episode_mcap
+    runner = RayRunner(config, workers, ray_address or None) if ray_address is not None else LocalRunner(config, workers)
+    try:
+        with DatasetWriter(out, F.features(config.exteroception), meta) as writer:
+            return _fill(writer, runner, meta, episodes, resume, mcap, progress)
+    finally:
+        runner.close()
 
-                write_episode_mcap(out, writer.total_episodes - 1, result)
-            frames += len(result.columns[F.ACTION])
-            falls += result.meta["fell"]
-            rate = frames / max(time.perf_counter() - t0, 1e-9)
-            bar.set_postfix_str(f"{rate:.0f} frames/s, {falls} falls")
-            bar.update(1)
-        bar.close()
-        return {
-            "dataset": str(out),
-            "episodes": writer.total_episodes,
-            "new_episodes": len(indices),
-            "new_frames": frames,
-            "falls": falls,
-            "frames_per_s": frames / max(time.perf_counter() - t0, 1e-9),
-        }
+
+def _fill(writer, runner, meta: dict, episodes: int, resume: bool, mcap: bool, progress: bool) -> dict:
+    from tqdm import tqdm
+
+    out = writer.root
+    if resume and writer.meta.get("collect") != meta["collect"]:
+        raise DatasetError(
+            f"{out / 'meta/tawbc.json'}: collected with {writer.meta.get('collect')}, not this run's settings; "
+            "--resume needs the same options"
+        )
+    start = writer.total_episodes
+    indices = list(range(start, episodes))
+    results = runner.results(indices)
+    frames = falls = 0
+    t0 = time.perf_counter()
+    bar = tqdm(total=episodes, initial=start, unit="ep", disable=not progress, file=sys.stderr, dynamic_ncols=True)
+    for result in results:
+        writer.append_episode(result.columns, result.task, result.meta)
+        if mcap:
+            from tawbc_data.dataset.mcap_log import write_episode_mcap
+
+            write_episode_mcap(out, writer.total_episodes - 1, result)
+        frames += len(result.columns[F.ACTION])
+        falls += result.meta["fell"]
+        rate = frames / max(time.perf_counter() - t0, 1e-9)
+        bar.set_postfix_str(f"{rate:.0f} frames/s, {falls} falls")
+        bar.update(1)
+    bar.close()
+    return {
+        "dataset": str(out),
+        "episodes": writer.total_episodes,
+        "new_episodes": len(indices),
+        "new_frames": frames,
+        "falls": falls,
+        "frames_per_s": frames / max(time.perf_counter() - t0, 1e-9),
+    }
 
 
 def main(argv: list[str] | None = None) -> int:

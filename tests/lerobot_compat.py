@@ -26,3 +26,21 @@ def lerobot_dataset_class():
     from lerobot.datasets.lerobot_dataset import LeRobotDataset
 
     return LeRobotDataset
+
+
+@functools.cache
+def patch_writer_for_numpy2() -> None:
+    """lerobot 0.4.4's writer stores a shape-[1] feature by calling float() (or int(), bool())
+    on a 1-element array, which numpy 2 refuses. Let ``datasets`` unwrap such arrays first.
+    Only lerobot's writer needs it (the benchmark's reference); its reader does not."""
+    import numpy as np
+    from datasets.features import features as hf
+
+    original = hf.Value.encode_example
+
+    def encode_example(self, value):
+        if isinstance(value, np.ndarray) and value.size == 1:
+            value = value.reshape(()).item()
+        return original(self, value)
+
+    hf.Value.encode_example = encode_example
