@@ -34,6 +34,7 @@ from tawbc_data.experts import POLICY_NAMES, make_policy
 from tawbc_data.experts.protocol import batch_obs
 from tawbc_data.sim.env import B2Z1Env, EnvConfig
 from tawbc_data.sim.mjcf import CONTROL_DT, mjcf_hash
+from tawbc_data.sim.replay import course_meta
 from tawbc_data.sim.terrain import NUM_LEVELS, TERRAIN_TYPES
 
 LABELLERS = ("wbc", "loco")  # pi_s and pi_l label every frame
@@ -189,6 +190,7 @@ def run_episode(config: CollectConfig, spec: EpisodeSpec) -> EpisodeResult:
         "level": spec.level,
         "fell": bool(terminated),
         "mjcf_sha256": mjcf_hash(env.course),
+        "course": course_meta(env.config.course_spec()),
         "physics": env.physics_params,
     }
     return EpisodeResult(spec, buf.columns(), task_name(config.driver, spec.terrain, spec.level), meta)
@@ -395,11 +397,13 @@ def _fill(writer, runner, meta: dict, episodes: int, resume: bool, mcap: bool, p
     t0 = time.perf_counter()
     bar = tqdm(total=episodes, initial=start, unit="ep", disable=not progress, file=sys.stderr, dynamic_ncols=True)
     for result in results:
-        writer.append_episode(result.columns, result.task, result.meta)
-        if mcap:
+        if mcap:  # before the commit: a committed episode always has its log
             from tawbc_data.dataset.mcap_log import write_episode_mcap
 
-            write_episode_mcap(out, writer.total_episodes - 1, result)
+            write_episode_mcap(
+                out, writer.total_episodes, result.columns, result.meta, meta["env_config"]["exteroception"] == "rings"
+            )
+        writer.append_episode(result.columns, result.task, result.meta)
         frames += len(result.columns[F.ACTION])
         falls += result.meta["fell"]
         rate = frames / max(time.perf_counter() - t0, 1e-9)

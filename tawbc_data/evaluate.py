@@ -43,8 +43,9 @@ REACH_MOVE_S, REACH_HOLD_S, REACH_CHECK_S = 1.5, 1.5, 0.5
 class EpisodeLog:
     """What the metrics read from one episode, frame by frame."""
 
-    lin_vel_heading: list = field(default_factory=list)
-    yaw_rate: list = field(default_factory=list)
+    base_quat: list = field(default_factory=list)
+    lin_vel: list = field(default_factory=list)
+    ang_vel: list = field(default_factory=list)
     command: list = field(default_factory=list)
     ee_pos: list = field(default_factory=list)
     ee_quat: list = field(default_factory=list)
@@ -56,12 +57,9 @@ class EpisodeLog:
     fell: bool = False
 
     def record(self, info: dict, prev_feet: np.ndarray) -> None:
-        rot = mat_from_quat(info["base_quat"])
-        yaw = np.arctan2(rot[1, 0], rot[0, 0])
-        c, s = np.cos(yaw), np.sin(yaw)
-        v = info["base_lin_vel"]
-        self.lin_vel_heading.append((c * v[0] + s * v[1], -s * v[0] + c * v[1]))
-        self.yaw_rate.append(rot[2] @ info["base_ang_vel"])
+        self.base_quat.append(info["base_quat"])
+        self.lin_vel.append(info["base_lin_vel"])
+        self.ang_vel.append(info["base_ang_vel"])
         self.command.append(info["base_command"])
         self.ee_pos.append(info["ee_pos"])
         self.ee_quat.append(info["ee_quat"])
@@ -69,7 +67,7 @@ class EpisodeLog:
         self.goal_quat.append(info["ee_goal_quat"])
         self.foot_force.append(info["contact_forces"])
         self.foot_vel.append((info["foot_pos"] - prev_feet) / CONTROL_DT)
-        self.pitch.append(rpy_from_mat(rot)[1])
+        self.pitch.append(rpy_from_mat(mat_from_quat(info["base_quat"]))[1])
 
 
 def run_episode(env: B2Z1Env, policy, seed: int) -> EpisodeLog:
@@ -87,8 +85,9 @@ def run_episode(env: B2Z1Env, policy, seed: int) -> EpisodeLog:
 
 
 def cell_metrics(logs: list[EpisodeLog]) -> dict[str, float]:
-    cat = {k: np.concatenate([np.asarray(getattr(lg, k)) for lg in logs]) for k in ("lin_vel_heading", "yaw_rate", "command")}
-    e_v, e_yaw = M.velocity_errors(cat["lin_vel_heading"], cat["yaw_rate"], cat["command"])
+    cat = {k: np.concatenate([np.asarray(getattr(lg, k)) for lg in logs]) for k in ("base_quat", "lin_vel", "ang_vel", "command")}
+    heading, yaw_rate = M.heading_velocities(cat["base_quat"], cat["lin_vel"], cat["ang_vel"])
+    e_v, e_yaw = M.velocity_errors(heading, yaw_rate, cat["command"])
     e_p = np.concatenate([np.linalg.norm(np.asarray(lg.ee_pos) - np.asarray(lg.goal_pos), axis=1) for lg in logs])
     e_o = np.concatenate([M.geodesic_angles(np.asarray(lg.ee_quat), np.asarray(lg.goal_quat)) for lg in logs])
     unexpected = total = 0

@@ -25,6 +25,8 @@ from collections.abc import Iterable, Mapping
 
 import numpy as np
 
+from tawbc_data.sim.rotations import yaw_from_quat
+
 REACH_POS_TOL = 0.03  # m
 REACH_ROT_TOL = 0.2  # rad
 TRAVERSE_SUCCESS = 0.95
@@ -43,6 +45,35 @@ def velocity_errors(lin_vel_heading: np.ndarray, yaw_rate: np.ndarray, command: 
     lin_vel_heading, yaw_rate, command = (np.asarray(a, dtype=np.float64) for a in (lin_vel_heading, yaw_rate, command))
     e_v = np.hypot(lin_vel_heading[:, 0] - command[:, 0], lin_vel_heading[:, 1])
     return float(e_v.mean()), float(np.abs(yaw_rate - command[:, 1]).mean())
+
+
+def heading_velocities(
+    base_quat: np.ndarray, lin_vel_world: np.ndarray, ang_vel_base: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """((T, 2) base velocity in the heading frame, (T,) yaw rate) from (T, 4) wxyz base
+    quaternions, world-frame linear and base-frame angular velocities."""
+    w, x, y, z = np.moveaxis(np.asarray(base_quat, dtype=np.float64), -1, 0)
+    yaw = yaw_from_quat(base_quat)
+    v = np.asarray(lin_vel_world, dtype=np.float64)
+    c, s = np.cos(yaw), np.sin(yaw)
+    heading = np.stack([c * v[:, 0] + s * v[:, 1], -s * v[:, 0] + c * v[:, 1]], axis=1)
+    # world z-axis component of the base-frame angular velocity: the third row of R
+    row = np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], axis=1)
+    return heading, np.sum(row * np.asarray(ang_vel_base, dtype=np.float64), axis=1)
+
+
+def tracking_errors(
+    base_quat, lin_vel_world, ang_vel_base, command, ee_pos, ee_quat, goal_pos, goal_quat
+) -> dict[str, np.ndarray]:
+    """Per-frame E_v, E_yaw, E_eep, E_eeo: the paper's tracking errors before averaging."""
+    heading, yaw_rate = heading_velocities(base_quat, lin_vel_world, ang_vel_base)
+    command = np.asarray(command, dtype=np.float64)
+    return {
+        "E_v": np.hypot(heading[:, 0] - command[:, 0], heading[:, 1]),
+        "E_yaw": np.abs(yaw_rate - command[:, 1]),
+        "E_eep": np.linalg.norm(np.asarray(ee_pos) - np.asarray(goal_pos), axis=-1),
+        "E_eeo": geodesic_angles(ee_quat, goal_quat),
+    }
 
 
 def geodesic_angles(q1: np.ndarray, q2: np.ndarray) -> np.ndarray:

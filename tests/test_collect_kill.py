@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import os
 import signal
 import subprocess
@@ -23,12 +24,17 @@ def _collect(out, *extra) -> subprocess.Popen:
     return subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
 
 
+def _committed(root) -> int:
+    try:
+        return json.loads((root / "meta" / "info.json").read_text())["total_episodes"]
+    except (OSError, ValueError):
+        return 0
+
+
 @pytest.mark.slow
 def test_kills_at_random_moments_leave_a_loadable_prefix_that_resumes_exactly(tmp_path):
     reference = tmp_path / "reference"
-    start = time.perf_counter()
     assert _collect(reference).wait(timeout=300) == 0
-    duration = time.perf_counter() - start
     ref = load(reference)
     LeRobotDataset = lerobot_dataset_class()
     rng = np.random.default_rng(0)
@@ -36,7 +42,12 @@ def test_kills_at_random_moments_leave_a_loadable_prefix_that_resumes_exactly(tm
     for trial in range(TRIALS):
         out = tmp_path / f"trial{trial}"
         proc = _collect(out)
-        time.sleep(rng.uniform(0.3, 1.0) * duration)
+        # spread the kills over the run: after the k-th commit (k = 0: during start-up), plus
+        # a random delay that lands inside simulation, writing or the commit itself
+        target = trial % 8
+        while target and _committed(out) < target and proc.poll() is None:
+            time.sleep(0.005)
+        time.sleep(rng.uniform(0.0, 0.3) if target else rng.uniform(0.5, 2.5))
         os.kill(proc.pid, signal.SIGKILL)
         proc.wait()
         if (out / "meta" / "info.json").exists():
@@ -57,4 +68,4 @@ def test_kills_at_random_moments_leave_a_loadable_prefix_that_resumes_exactly(tm
         for name in ref.columns:
             np.testing.assert_array_equal(resumed[name], ref[name], err_msg=f"trial {trial} resumed: {name}")
     # the kills landed at different stages of the run
-    assert len(set(committed_counts)) >= 3, committed_counts
+    assert len(set(committed_counts)) >= 4, committed_counts

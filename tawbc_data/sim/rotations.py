@@ -111,3 +111,15 @@ def slerp(q0: np.ndarray, q1: np.ndarray, t: float) -> np.ndarray:
         return q / np.sqrt(np.sum(q * q))
     theta = np.arccos(dot)
     return (np.sin((1 - t) * theta) * q0 + np.sin(t * theta) * q1) / np.sin(theta)
+
+
+def quat_xyzw(q_wxyz: np.ndarray) -> np.ndarray:
+    """(..., 4) quaternions from MuJoCo's (w, x, y, z) to the (x, y, z, w) of Rerun and Foxglove."""
+    q = np.asarray(q_wxyz)
+    return np.concatenate([q[..., 1:], q[..., :1]], axis=-1)
+
+
+def yaw_from_quat(q_wxyz: np.ndarray) -> np.ndarray:
+    """Heading (yaw of the x-axis projected on the ground) of (..., 4) wxyz quaternions."""
+    w, x, y, z = np.moveaxis(np.asarray(q_wxyz, dtype=np.float64), -1, 0)
+    return np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))

@@ -108,6 +108,25 @@ def sample_points(origins: np.ndarray, offsets: np.ndarray, yaw: float) -> np.nd
     return origins[:, None, :2] + (offsets @ rot.T)[None]
 
 
+def extero_points(
+    extero: np.ndarray, foot_pos: np.ndarray, base_pos: np.ndarray, yaw: np.ndarray, foot_centric: bool
+) -> np.ndarray:
+    """World positions of logged elevation samples, for viewers: (T, 4, 50, 3) foot rings
+    from (T, 200) o^e, (T, 4, 3) foot centres and (T,) headings; or (T, 1, 200, 3) for the
+    base grid (``foot_centric`` False, from (T, 3) base positions). Clipped samples sit at the clip."""
+    c, s = np.cos(yaw), np.sin(yaw)
+    rot = np.stack([np.stack([c, -s], -1), np.stack([s, c], -1)], -2)  # (T, 2, 2)
+    if foot_centric:
+        origins, offsets = np.asarray(foot_pos), RING_OFFSETS
+        ref = origins[..., 2] - FOOT_RADIUS  # heights are relative to each sole
+    else:
+        origins, offsets = np.asarray(base_pos)[:, None, :], GRID_OFFSETS
+        ref = origins[..., 2] - NOMINAL_HEIGHT
+    xy = origins[:, :, None, :2] + np.einsum("tij,pj->tpi", rot, offsets)[:, None]
+    h = np.asarray(extero).reshape(len(yaw), origins.shape[1], -1) + ref[..., None]
+    return np.concatenate([xy, h[..., None]], axis=-1)
+
+
 def foot_ring_heights(course: Course, foot_pos: np.ndarray, yaw: float) -> np.ndarray:
     """o^e: (4, 50) terrain heights at the ring samples relative to each sole."""
     base = np.zeros(3)

@@ -368,6 +368,23 @@ class Course:
         """(x_min, y_min, x_max, y_max) of the tiles, without the border."""
         return self.x_min, self.y_min, -self.x_min, -self.y_min
 
+    def mesh(self, spacing: float = 0.05, margin: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
+        """(vertices (N, 3), triangles (M, 3)) of the surface on a regular grid over the tiles
+        plus ``margin``: the exact height at each grid point, for viewers (Rerun, Foxglove).
+        Risers show as slopes one grid cell wide."""
+        if spacing <= 0 or margin < 0:
+            raise ValueError(f"spacing {spacing} and margin {margin} are out of range; allowed: spacing > 0, margin >= 0")
+        x0, y0, x1, y1 = self.extent
+        xs = np.arange(x0 - margin, x1 + margin + 1e-9, spacing)
+        ys = np.arange(y0 - margin, y1 + margin + 1e-9, spacing)
+        gx, gy = np.meshgrid(xs, ys, indexing="ij")
+        vertices = np.stack([gx, gy, self.height(gx, gy)], axis=-1).reshape(-1, 3)
+        i, j = np.meshgrid(np.arange(len(xs) - 1), np.arange(len(ys) - 1), indexing="ij")
+        a = (i * len(ys) + j).ravel()
+        b, c, d = a + len(ys), a + 1, a + len(ys) + 1
+        triangles = np.concatenate([np.stack([a, b, d], 1), np.stack([a, d, c], 1)])
+        return vertices, triangles
+
     def tile_index(self, x: float, y: float) -> int:
         """Index into ``tiles`` of the tile under a point; -1 on the border, -2 beyond it."""
         col, row = math.floor((x - self.x_min) / TILE_SIZE), math.floor((y - self.y_min) / TILE_SIZE)
