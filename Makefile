@@ -35,6 +35,7 @@ bench: $(STAMP)
 	$(PY) benchmarks/height_query.py
 	$(PY) benchmarks/experts.py
 	$(PY) benchmarks/dataset_io.py
+	$(PY) benchmarks/collect_workers.py
 
 lint: $(STAMP)
 	$(VENV)/bin/ruff check .

@@ -6,7 +6,7 @@ times including process start-up. Medians over repeats, then:
 
     ratio 2 workers: time with 1 worker / time with 2 workers   (target >= 1.7)
 
-Usage: python benchmarks/collect_workers.py [--episodes 8] [--seconds 10] [--repeats 3]
+Usage: python benchmarks/collect_workers.py [--episodes 16] [--seconds 10] [--repeats 3]
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ from tawbc_data.collect import CollectConfig, collect
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--episodes", type=int, default=8)
+    parser.add_argument("--episodes", type=int, default=16)
     parser.add_argument("--seconds", type=float, default=10.0)
     parser.add_argument("--repeats", type=int, default=3)
     args = parser.parse_args()

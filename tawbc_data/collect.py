@@ -30,7 +30,7 @@ import numpy as np
 from tawbc_data.dataset import features as F
 from tawbc_data.dataset.episode import EpisodeBuffer
 from tawbc_data.dataset.meta import DatasetError
-from tawbc_data.experts import POLICY_NAMES, make_policy
+from tawbc_data.experts import POLICY_NAMES, is_policy_spec, load_policy, make_policy
 from tawbc_data.experts.protocol import batch_obs
 from tawbc_data.sim.env import B2Z1Env, EnvConfig
 from tawbc_data.sim.mjcf import CONTROL_DT, mjcf_hash
@@ -41,6 +41,7 @@ LABELLERS = ("wbc", "loco")  # pi_s and pi_l label every frame
 # The EE goals each expert was trained with (the paper: FCP sphere for pi_s, FK of random
 # arm configurations for pi_l), and the terrain it collects on by default.
 GOAL_SAMPLING = {"wbc": "fcp", "blind-wbc": "fcp", "loco": "arm_config", "blind-loco": "arm_config"}
+STUDENT_GOAL_SAMPLING = "fcp"  # the student is trained and evaluated with FCP goals
 DEFAULT_TERRAIN = {"wbc": "flat", "blind-wbc": "flat", "loco": "mix", "blind-loco": "mix"}
 DEFAULT_NOISE_RAD, DEFAULT_NOISE_TAU = 0.05, 0.5
 ROBOT_TYPE = "unitree_b2_z1"
@@ -50,7 +51,7 @@ ROBOT_TYPE = "unitree_b2_z1"
 class CollectConfig:
     """What determines the episodes of a collection run (stored in meta/tawbc.json)."""
 
-    driver: str
+    driver: str  # a registered policy name, or a tawbc-distill run directory
     terrain: str = "mix"  # "mix" (all six types) or one type
     levels: tuple[int, int] = (0, NUM_LEVELS - 1)
     seed: int = 0
@@ -58,10 +59,15 @@ class CollectConfig:
     action_noise: float = DEFAULT_NOISE_RAD  # rad, stationary std of the noise on the joint targets
     noise_tau: float = DEFAULT_NOISE_TAU  # s, its correlation time
     exteroception: str = "rings"
+    beta: float = 0.0  # DAgger: per step, the gated expert's mean replaces the driver's with this probability
 
     def __post_init__(self):
-        if self.driver not in POLICY_NAMES:
-            raise ValueError(f"driver {self.driver!r} is unknown; allowed: {', '.join(POLICY_NAMES)}")
+        if not is_policy_spec(self.driver):
+            raise ValueError(
+                f"driver {self.driver!r} is unknown; allowed: {', '.join(POLICY_NAMES)}, or a tawbc-distill run directory"
+            )
+        if not 0.0 <= self.beta <= 1.0:
+            raise ValueError(f"beta {self.beta} is out of range; allowed: 0 to 1")
         if self.terrain != "mix" and self.terrain not in TERRAIN_TYPES:
             raise ValueError(f"terrain {self.terrain!r} is unknown; allowed: mix, {', '.join(TERRAIN_TYPES)}")
         lo, hi = self.levels
@@ -79,10 +85,14 @@ class CollectConfig:
         return EnvConfig(
             terrain=terrain,
             level=level,
-            goal_sampling=GOAL_SAMPLING[self.driver],
+            goal_sampling=GOAL_SAMPLING.get(self.driver, STUDENT_GOAL_SAMPLING),
             episode_length_s=self.episode_length_s,
             exteroception=self.exteroception,
         )
+
+    @property
+    def driver_name(self) -> str:
+        return self.driver if self.driver in POLICY_NAMES else Path(self.driver).name
 
     def as_json(self) -> dict:
         return {**dataclasses.asdict(self), "levels": list(self.levels)}
@@ -135,7 +145,8 @@ def run_episode(config: CollectConfig, spec: EpisodeSpec) -> EpisodeResult:
     """Simulate one episode; the driver acts, both experts label every frame."""
     env = B2Z1Env(config.env_config(spec.terrain, spec.level))
     experts = {name: make_policy(name, env.course) for name in LABELLERS}
-    driver = experts.get(config.driver) or make_policy(config.driver, env.course)
+    driver = experts.get(config.driver) or load_policy(config.driver, env.course)
+    mix_rng = np.random.default_rng([spec.seed, 11])
     noise = ActionNoise(config.action_noise / env.config.action_scale, config.noise_tau, np.random.default_rng([spec.seed, 7]))
     feats = F.features(config.exteroception)
     buf = EpisodeBuffer(feats, env.max_steps)
@@ -148,6 +159,8 @@ def run_episode(config: CollectConfig, spec: EpisodeSpec) -> EpisodeResult:
         batch = batch_obs([obs])
         labels = {name: p.act(batch, [info]) for name, p in experts.items()}
         mean = labels[config.driver][0][0] if config.driver in labels else driver.act(batch, [info])[0][0]
+        if config.beta > 0 and mix_rng.random() < config.beta:  # DAgger mixing: the gated expert acts
+            mean = labels["wbc" if info["gate"] else "loco"][0][0]
         eps = noise.step()
         frame = {
             F.OBS_STATE: obs["proprio"],
@@ -185,7 +198,7 @@ def run_episode(config: CollectConfig, spec: EpisodeSpec) -> EpisodeResult:
             break
     meta = {
         "seed": spec.seed,
-        "driver": config.driver,
+        "driver": config.driver_name,
         "terrain": spec.terrain,
         "level": spec.level,
         "fell": bool(terminated),
@@ -193,7 +206,7 @@ def run_episode(config: CollectConfig, spec: EpisodeSpec) -> EpisodeResult:
         "course": course_meta(env.config.course_spec()),
         "physics": env.physics_params,
     }
-    return EpisodeResult(spec, buf.columns(), task_name(config.driver, spec.terrain, spec.level), meta)
+    return EpisodeResult(spec, buf.columns(), task_name(config.driver_name, spec.terrain, spec.level), meta)
 
 
 def dataset_meta(config: CollectConfig) -> dict:
@@ -222,7 +235,9 @@ class LocalRunner:
     def __init__(self, config: CollectConfig, workers: int):
         self.config, self.workers, self.pool = config, workers, None
         if workers > 1:
-            method = "fork" if "fork" in get_all_start_methods() else "spawn"
+            # a student driver runs torch, whose thread pools do not survive a fork: spawn then
+            forkable = config.driver in POLICY_NAMES and "fork" in get_all_start_methods()
+            method = "fork" if forkable else "spawn"
             self.pool = ProcessPoolExecutor(max_workers=workers, mp_context=get_context(method))
             for f in [self.pool.submit(os.getpid) for _ in range(workers)]:
                 f.result()
@@ -315,10 +330,12 @@ def _parse_noise(text: str) -> tuple[float, float]:
 
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="tawbc-collect", description=__doc__.split("\n\n")[0])
-    p.add_argument("--expert", required=True, metavar="NAME", help=f"the driving policy: one of {', '.join(POLICY_NAMES)}")
+    who = p.add_mutually_exclusive_group(required=True)
+    who.add_argument("--expert", metavar="NAME", help=f"the driving policy: one of {', '.join(POLICY_NAMES)}")
+    who.add_argument("--policy", metavar="RUN_DIR", help="a tawbc-distill run directory: its student drives")
     p.add_argument("--episodes", type=int, required=True, help="episodes the dataset holds when done (with --resume: in total)")
-    p.add_argument("--out", help="dataset folder (default rollouts/<expert>)")
-    p.add_argument("--terrain", help="a terrain type or 'mix' (default: flat for wbc experts, mix for loco ones)")
+    p.add_argument("--out", help="dataset folder (default rollouts/<expert or run name>)")
+    p.add_argument("--terrain", help="a terrain type or 'mix' (default: flat for the wbc experts, mix otherwise)")
     p.add_argument("--levels", default=f"0-{NUM_LEVELS - 1}", help="terrain levels A or A-B, drawn uniformly per episode")
     p.add_argument("--seed", type=int, default=0, help="run seed: episode i depends on (seed, i) only")
     p.add_argument("--episode-seconds", type=float, default=20.0, help="episode length in s (default 20)")
@@ -339,16 +356,18 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def config_from_args(args: argparse.Namespace) -> CollectConfig:
-    if args.expert not in POLICY_NAMES:
+    if args.expert is not None and args.expert not in POLICY_NAMES:
         raise ValueError(f"--expert {args.expert!r} is unknown; allowed: {', '.join(POLICY_NAMES)}")
+    if args.policy is not None and not is_policy_spec(args.policy):
+        raise ValueError(f"--policy {args.policy!r} is not a tawbc-distill run directory (run.json and model.safetensors)")
     if args.episodes < 1:
         raise ValueError(f"--episodes {args.episodes} is out of range; allowed: >= 1")
     if args.workers < 1:
         raise ValueError(f"--workers {args.workers} is out of range; allowed: >= 1")
     noise, tau = _parse_noise(args.action_noise)
     return CollectConfig(
-        driver=args.expert,
-        terrain=args.terrain or DEFAULT_TERRAIN[args.expert],
+        driver=args.expert or args.policy,
+        terrain=args.terrain or DEFAULT_TERRAIN.get(args.expert, "mix"),
         levels=_parse_levels(args.levels),
         seed=args.seed,
         episode_length_s=args.episode_seconds,
@@ -366,44 +385,50 @@ def collect(
     resume: bool = False,
     mcap: bool = False,
     progress: bool = True,
+    append: bool = False,
+    episode_extra: dict | None = None,
 ) -> dict:
-    """Fill the dataset at ``out`` up to ``episodes`` episodes; returns a summary."""
+    """Fill the dataset at ``out`` up to ``episodes`` episodes (``resume``: continue a run with
+    the same settings), or with ``append`` add ``episodes`` more to any dataset of the same
+    schema and env config (DAgger rounds). ``episode_extra`` joins each episode's metadata.
+    Returns a summary."""
     from tawbc_data.dataset.writer import DatasetWriter
 
     meta = dataset_meta(config)
-    if (out / "meta" / "info.json").exists() and not resume:
+    if (out / "meta" / "info.json").exists() and not (resume or append):
         raise DatasetError(f"{out}: a dataset is already there; pass --resume to continue it, or choose another --out")
     runner = RayRunner(config, workers, ray_address or None) if ray_address is not None else LocalRunner(config, workers)
     try:
         with DatasetWriter(out, F.features(config.exteroception), meta) as writer:
-            return _fill(writer, runner, meta, episodes, resume, mcap, progress)
+            if resume and writer.meta.get("collect") != meta["collect"]:
+                raise DatasetError(
+                    f"{out / 'meta/tawbc.json'}: collected with {writer.meta.get('collect')}, not this run's settings; "
+                    "--resume needs the same options"
+                )
+            start = writer.total_episodes
+            target = start + episodes if append else episodes
+            return _fill(writer, runner, list(range(start, target)), target, meta, mcap, progress, episode_extra or {})
     finally:
         runner.close()
 
 
-def _fill(writer, runner, meta: dict, episodes: int, resume: bool, mcap: bool, progress: bool) -> dict:
+def _fill(writer, runner, indices: list[int], target: int, meta: dict, mcap: bool, progress: bool, extra: dict) -> dict:
     from tqdm import tqdm
 
     out = writer.root
-    if resume and writer.meta.get("collect") != meta["collect"]:
-        raise DatasetError(
-            f"{out / 'meta/tawbc.json'}: collected with {writer.meta.get('collect')}, not this run's settings; "
-            "--resume needs the same options"
-        )
-    start = writer.total_episodes
-    indices = list(range(start, episodes))
     results = runner.results(indices)
     frames = falls = 0
     t0 = time.perf_counter()
-    bar = tqdm(total=episodes, initial=start, unit="ep", disable=not progress, file=sys.stderr, dynamic_ncols=True)
+    bar = tqdm(total=target, initial=target - len(indices), unit="ep", disable=not progress, file=sys.stderr, dynamic_ncols=True)
     for result in results:
+        episode_meta = {**result.meta, **extra}
         if mcap:  # before the commit: a committed episode always has its log
             from tawbc_data.dataset.mcap_log import write_episode_mcap
 
             write_episode_mcap(
-                out, writer.total_episodes, result.columns, result.meta, meta["env_config"]["exteroception"] == "rings"
+                out, writer.total_episodes, result.columns, episode_meta, meta["env_config"]["exteroception"] == "rings"
             )
-        writer.append_episode(result.columns, result.task, result.meta)
+        writer.append_episode(result.columns, result.task, episode_meta)
         frames += len(result.columns[F.ACTION])
         falls += result.meta["fell"]
         rate = frames / max(time.perf_counter() - t0, 1e-9)
@@ -427,7 +452,7 @@ def main(argv: list[str] | None = None) -> int:
     except ValueError as err:
         print(f"tawbc-collect: error: {err}", file=sys.stderr)
         return 2
-    out = Path(args.out or Path("rollouts") / args.expert)
+    out = Path(args.out or Path("rollouts") / config.driver_name)
     try:
         s = collect(config, out, args.episodes, args.workers, args.ray, args.resume, args.mcap)
     except DatasetError as err:

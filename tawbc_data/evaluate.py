@@ -27,7 +27,7 @@ import mujoco
 import numpy as np
 
 from tawbc_data import metrics as M
-from tawbc_data.experts import POLICY_NAMES, make_policy
+from tawbc_data.experts import POLICY_NAMES, is_policy_spec, load_policy
 from tawbc_data.experts.protocol import batch_obs
 from tawbc_data.sim import robot as R
 from tawbc_data.sim.commands import EE_GOAL_INTERVAL, BaseCommand, sample_base_command, sampling_frame
@@ -137,7 +137,7 @@ def reach_test(
     """Reach tests on quasi-level ground, standing or walking; V_w from the reached targets
     (``target_fn``: FCP-sphere targets by default, or ``bottle_target``)."""
     env = B2Z1Env(EnvConfig(terrain="flat", level=level, base_command_interval_s=3600.0, episode_length_s=3600.0))
-    policy = make_policy(policy_name, env.course)
+    policy = load_policy(policy_name, env.course)
     arm_geoms = _arm_geoms(env.model)
     rng = np.random.default_rng(seed)
     steps_move, steps_hold = round(REACH_MOVE_S / CONTROL_DT), round(REACH_HOLD_S / CONTROL_DT)
@@ -215,7 +215,7 @@ def _markdown(results: dict) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="tawbc-eval", description=__doc__.splitlines()[0])
-    parser.add_argument("--policy", required=True, help=f"one of {', '.join(POLICY_NAMES)}")
+    parser.add_argument("--policy", required=True, help=f"one of {', '.join(POLICY_NAMES)}, or a tawbc-distill run directory")
     parser.add_argument("--terrain", default="mix", help="a terrain type, or 'mix' for all six (default mix)")
     parser.add_argument("--levels", default="0-9", help="A or A-B (default 0-9)")
     parser.add_argument("--episodes", type=int, default=20, help="episodes per terrain type and level (default 20)")
@@ -227,8 +227,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", required=True, help="output folder for metrics.json and metrics.md")
     args = parser.parse_args(argv)
     try:
-        if args.policy not in POLICY_NAMES:
-            raise ValueError(f"--policy {args.policy!r} is unknown; allowed: {', '.join(POLICY_NAMES)}")
+        if not is_policy_spec(args.policy):
+            allowed = f"{', '.join(POLICY_NAMES)}, or a tawbc-distill run directory"
+            raise ValueError(f"--policy {args.policy!r} is unknown; allowed: {allowed}")
         terrains = list(TERRAIN_TYPES) if args.terrain == "mix" else [args.terrain]
         if any(t not in TERRAIN_TYPES for t in terrains):
             raise ValueError(f"--terrain {args.terrain!r} is unknown; allowed: mix, {', '.join(TERRAIN_TYPES)}")
@@ -252,7 +253,7 @@ def main(argv: list[str] | None = None) -> int:
         results["cells"][terrain] = {}
         for level in levels:
             env = B2Z1Env(EnvConfig(terrain=terrain, level=level, episode_length_s=seconds))
-            policy = make_policy(args.policy, env.course)
+            policy = load_policy(args.policy, env.course)
             logs = [run_episode(env, policy, args.seed + 1000 * level + i) for i in range(args.episodes)]
             m = cell_metrics(logs)
             results["cells"][terrain][str(level)] = m

@@ -80,17 +80,17 @@ def test_stats_pool_exactly_over_episodes(tmp_path):
     assert stats[F.OBS_STATE]["count"] == [65]
 
 
-def test_history_pads_with_the_first_frame_and_never_crosses_episodes(tmp_path):
+def test_history_holds_the_previous_frames_padded_with_the_first_and_never_crosses_episodes(tmp_path):
     write(tmp_path / "ds", [5, 12])
     frames = load(tmp_path / "ds")
     h = frames.history(F.OBS_STATE, 10)
     x = frames[F.OBS_STATE]
     assert h.shape == (17, 10, 70)
     np.testing.assert_array_equal(h[0], np.repeat(x[:1], 10, axis=0))
-    np.testing.assert_array_equal(h[4, -5:], x[0:5])
-    np.testing.assert_array_equal(h[4, :5], np.repeat(x[:1], 5, axis=0))
+    np.testing.assert_array_equal(h[4, -4:], x[0:4])  # h_t ends with frame t-1
+    np.testing.assert_array_equal(h[4, :6], np.repeat(x[:1], 6, axis=0))
     np.testing.assert_array_equal(h[5], np.repeat(x[5:6], 10, axis=0))  # second episode starts fresh
-    np.testing.assert_array_equal(h[16], x[7:17])
+    np.testing.assert_array_equal(h[16], x[6:16])
 
 
 def test_files_roll_over_by_size(tmp_path, monkeypatch):

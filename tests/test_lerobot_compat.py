@@ -62,3 +62,13 @@ def test_vector_features_are_fixed_size_lists(small_dataset):
     assert str(schema.field(F.ACTION).type) == "fixed_size_list<element: float>[12]"
     assert str(schema.field(F.GATE).type) == "float"
     assert str(schema.field(F.CONTACT).type) == "fixed_size_list<element: bool>[4]"
+
+
+def test_lerobot_history_matches_ours(small_dataset):
+    """lerobot's delta_timestamps history (clamped at episode starts) equals Frames.history."""
+    LeRobotDataset = lerobot_dataset_class()
+    deltas = {F.OBS_STATE: [-k / F.FPS for k in range(10, 0, -1)]}
+    ds = LeRobotDataset("local/tawbc-test", root=os.path.abspath(small_dataset), delta_timestamps=deltas)
+    ours = load(small_dataset).history(F.OBS_STATE, 10)
+    for i in range(len(ds)):
+        np.testing.assert_array_equal(ds[i][F.OBS_STATE].numpy(), ours[i], err_msg=f"frame {i}")

@@ -118,17 +118,18 @@ class Dataset:
             got += keep
         if got != self.total_frames:
             raise M.DatasetError(f"{self.root / 'data'}: holds {got} committed frames, info.json says {self.total_frames}")
-        cols = {n: np.concatenate(p) if p else np.zeros((0, *self.features[n]["shape"])) for n, p in parts.items()}
+        cols = {n: _join(p) if p else np.zeros((0, *self.features[n]["shape"])) for n, p in parts.items()}
         self._check_indices(cols)
         return {n: cols[n] for n in names}
 
     def _read_file(self, path: Path, names: list[str]) -> pa.Table:
         try:
-            schema = pq.read_schema(path)
+            pf = pq.ParquetFile(path, pre_buffer=False)
         except FileNotFoundError:
             raise M.DatasetError(f"{path}: missing; meta/episodes refers to it") from None
         except (OSError, pa.ArrowException) as err:
             raise M.DatasetError(f"{path}: not a readable parquet file ({err})") from None
+        schema = pf.schema_arrow
         for n in names:
             if n not in schema.names:
                 raise M.DatasetError(f"{path}: column {n!r} is missing")
@@ -136,7 +137,7 @@ class Dataset:
             if not schema.field(n).type.equals(want):
                 raise M.DatasetError(f"{path}: column {n!r} is {schema.field(n).type}, info.json declares {want}")
         try:
-            return pq.read_table(path, columns=names)
+            return pf.read(columns=names)
         except (OSError, pa.ArrowException) as err:
             raise M.DatasetError(f"{path}: not a readable parquet file ({err})") from None
 
@@ -171,13 +172,18 @@ class Frames:
         return np.repeat(np.arange(len(self.episode_length)), self.episode_length)
 
     def history(self, name: str = F.OBS_STATE, length: int = HISTORY) -> np.ndarray:
-        """(N, length, D): each frame's ``length`` most recent frames of ``name``, oldest first,
-        ending with the frame itself. Frames before an episode's start are padded with its
-        first frame (the state the robot stood in), so no history crosses episodes."""
+        """(N, length, D): the paper's h_t = [x_{t-H}, ..., x_{t-1}] for every frame t, oldest
+        first, without frame t itself. Before an episode's first frame the history repeats
+        that frame (the state the robot started in), so no history crosses episodes."""
         x = self.columns[name]
-        rows = np.arange(len(x))[:, None] + np.arange(1 - length, 1)[None, :]
+        rows = np.arange(len(x))[:, None] + np.arange(-length, 0)[None, :]
         first = np.repeat(self.episode_start, self.episode_length)[:, None]
         return x[np.maximum(rows, first)]
+
+
+def _join(parts: list[np.ndarray]) -> np.ndarray:
+    """Concatenate, without a copy when there is one part."""
+    return parts[0] if len(parts) == 1 else np.concatenate(parts)
 
 
 def load(paths: str | Path | Iterable[str | Path], names: Sequence[str] | None = None) -> Frames:
@@ -194,7 +200,7 @@ def load(paths: str | Path | Iterable[str | Path], names: Sequence[str] | None =
                 f"{ds.root / M.INFO_PATH}: schema differs from {first.root / M.INFO_PATH} (features {', '.join(diff[:5])})"
             )
     parts = [ds.read(names) for ds in datasets]
-    columns = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
+    columns = {k: _join([p[k] for p in parts]) for k in parts[0]}
     lengths = np.concatenate([ds.episodes["length"] for ds in datasets]).astype(np.int64)
     starts = np.concatenate([[0], np.cumsum(lengths)[:-1]]).astype(np.int64)
     episode_meta = []

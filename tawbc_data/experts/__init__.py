@@ -2,6 +2,7 @@
 
 ``make_policy(name, course)``: ``loco`` (pi_l), ``wbc`` (pi_s), ``blind-loco`` (BL+IK),
 ``blind-wbc`` (Blind WBC). The perceptive ones need the env's terrain course.
+``load_policy(spec, course)`` also takes a tawbc-distill run directory (the student).
 """
 
 from __future__ import annotations
@@ -25,4 +26,24 @@ def make_policy(name: str, course: Course | None = None, std_rad: float = DEFAUL
     return cls(None if blind else course, std_rad=std_rad)
 
 
-__all__ = ["DEFAULT_STD_RAD", "POLICY_NAMES", "Policy", "make_policy"]
+def is_policy_spec(spec: str) -> bool:
+    """A registered name, or a folder that is a tawbc-distill run directory."""
+    if spec in POLICY_NAMES:
+        return True
+    from distill.policy import is_run_dir
+
+    return is_run_dir(spec)
+
+
+def load_policy(spec: str, course: Course | None = None) -> Policy:
+    """A registered policy by name, or the student of a run directory."""
+    if spec in POLICY_NAMES:
+        return make_policy(spec, course)
+    from distill.policy import StudentPolicy, is_run_dir
+
+    if not is_run_dir(spec):
+        raise ValueError(f"policy {spec!r} is neither one of {', '.join(POLICY_NAMES)} nor a tawbc-distill run directory")
+    return StudentPolicy.from_run_dir(spec)
+
+
+__all__ = ["DEFAULT_STD_RAD", "POLICY_NAMES", "Policy", "is_policy_spec", "load_policy", "make_policy"]

@@ -1,0 +1,221 @@
+"""tawbc-distill: the TA-WBC student from logged expert datasets, then DAgger rounds.
+
+Round 0 trains offline on every dataset under the --dataset folders; each DAgger round lets
+the previous round's student drive (the gated expert takes a step with probability beta,
+which decays), both experts label the visited frames, which join <out>/dagger, and the
+student retrains on everything. Every round is evaluated on held-out seeds; the run's policy
+(<out>/model.safetensors) is the best round. A killed run resumes with --resume and loses no
+finished round. At the end the policy is exported to ONNX (<out>/student.onnx).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from distill.networks import TERRAIN_ENCODERS, Student, StudentConfig
+from distill.train import Run, TrainConfig, evaluate_student, fit, log
+from tawbc_data.dataset import DatasetError
+from tawbc_data.sim.terrain import TERRAIN_TYPES
+
+DAGGER_DIR = "dagger"
+ONNX_FILE = "student.onnx"
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="tawbc-distill", description=__doc__.split("\n\n")[0])
+    p.add_argument(
+        "--dataset", action="append", required=True, metavar="DIR", help="a dataset or a folder of datasets (repeatable)"
+    )
+    p.add_argument("--out", required=True, help="run directory, e.g. runs/tawbc")
+    p.add_argument(
+        "--terrain-encoder", default="rings", choices=TERRAIN_ENCODERS, help="rings (ours), none (a), grid (b), flat (c)"
+    )
+    p.add_argument(
+        "--labels", default="gated", choices=("gated", "wbc", "loco"), help="gated KL (ours) or one expert for all (ablation e)"
+    )
+    p.add_argument("--epochs", type=int, default=TrainConfig.epochs, help="offline epochs")
+    p.add_argument("--round-epochs", type=int, default=TrainConfig.round_epochs, help="epochs per DAgger round")
+    p.add_argument("--batch-size", type=int, default=TrainConfig.batch_size)
+    p.add_argument("--lr", type=float, default=TrainConfig.lr)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--dagger-rounds", type=int, default=0, help="online rounds after the offline one (default 0)")
+    p.add_argument("--episodes-per-round", type=int, default=20)
+    p.add_argument("--episode-seconds", type=float, default=20.0, help="length of DAgger episodes")
+    p.add_argument("--beta", type=float, default=0.5, help="expert share of the first DAgger round (default 0.5)")
+    p.add_argument("--beta-decay", type=float, default=0.5, help="beta of round r = beta * decay^(r-1)")
+    p.add_argument("--workers", type=int, default=1, help="local processes for DAgger rollouts")
+    p.add_argument("--ray", nargs="?", const="", default=None, metavar="ADDRESS", help="DAgger rollouts on Ray")
+    p.add_argument("--eval-episodes", type=int, default=2, help="held-out episodes per terrain type and level, each round")
+    p.add_argument("--eval-levels", default="0-4", help="levels of the held-out evaluation (A-B)")
+    p.add_argument("--eval-seconds", type=float, default=10.0)
+    p.add_argument("--eval-seed", type=int, default=900_000, help="first held-out seed (keep apart from collection seeds)")
+    p.add_argument("--resume", action="store_true", help="continue a killed run with the same options")
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        student_cfg = StudentConfig(terrain=args.terrain_encoder)
+        train_cfg = TrainConfig(
+            epochs=args.epochs,
+            round_epochs=args.round_epochs,
+            batch_size=args.batch_size,
+            lr=args.lr,
+            labels=args.labels,
+            seed=args.seed,
+        )
+        lo, _, hi = args.eval_levels.partition("-")
+        eval_levels = list(range(int(lo), int(hi or lo) + 1))
+        for name in ("dagger_rounds", "episodes_per_round", "eval_episodes"):
+            if getattr(args, name) < 0:
+                raise ValueError(f"--{name.replace('_', '-')} {getattr(args, name)} is out of range; allowed: >= 0")
+        if not 0 <= args.beta <= 1 or not 0 <= args.beta_decay <= 1:
+            raise ValueError("--beta and --beta-decay must lie in [0, 1]")
+    except ValueError as err:
+        print(f"tawbc-distill: error: {err}", file=sys.stderr)
+        return 2
+    try:
+        run_distill(args, student_cfg, train_cfg, eval_levels)
+    except (DatasetError, ValueError) as err:
+        print(f"tawbc-distill: error: {err}", file=sys.stderr)
+        return 1
+    return 0
+
+
+def run_distill(args, student_cfg: StudentConfig, train_cfg: TrainConfig, eval_levels: list[int]) -> Run:
+    from distill.data import DistillData
+    from distill.policy import load_student
+
+    out = Path(args.out)
+    datasets = [str(Path(d)) for d in args.dataset]
+    if (out / "run.json").exists() and not args.resume:
+        raise ValueError(f"{out}: a run is already there; pass --resume to continue it, or choose another --out")
+    run = Run(out, student_cfg, train_cfg, datasets)
+    done = {r["round"] for r in run.rounds}
+
+    def evaluate(r: int) -> dict:
+        if args.eval_episodes == 0:
+            return {}
+        ev = evaluate_student(
+            run.round_dir(r), list(TERRAIN_TYPES), eval_levels, args.eval_episodes, args.eval_seed, args.eval_seconds
+        )
+        log(
+            f"round {r} held-out: success {ev['success']:.2f}  E_v {ev['E_v']:.3f}  E_eep {ev['E_eep']:.3f}  r_c {ev['r_c']:.1f}%"
+        )
+        return ev
+
+    def progress(r: int, epochs: int):
+        from tqdm import tqdm
+
+        bar = tqdm(total=epochs, desc=f"round {r}", unit="epoch", file=sys.stderr, dynamic_ncols=True)
+
+        def on_epoch(row):
+            bar.set_postfix_str(
+                f"train KL {row['train_kl']:.3f}  val KL {row.get('val_kl', float('nan')):.3f}  "
+                f"{row['samples_per_s']:.0f} samples/s"
+            )
+            bar.update(1)
+
+        return bar, on_epoch
+
+    sources = list(datasets)
+    data = DistillData.from_paths(sources, student_cfg.history)
+    train_idx, val_idx = data.episode_split(train_cfg.val_fraction, train_cfg.seed)
+    log(
+        f"offline data: {len(data)} frames ({len(train_idx)} train, {len(val_idx)} validation) "
+        f"from {len(data.frames.datasets)} datasets"
+    )
+    if 0 not in done:
+        student = Student(student_cfg)
+        student.set_normalization(data.normalization(train_idx))
+        bar, on_epoch = progress(0, train_cfg.epochs)
+        curves = fit(student, data, train_idx, val_idx, train_cfg, train_cfg.epochs, train_cfg.lr, on_epoch)
+        bar.close()
+        run.save_round(0, student)
+        run.finish_round(0, curves, evaluate(0))
+    dagger = out / DAGGER_DIR
+    for r in range(1, args.dagger_rounds + 1):
+        if r in done:
+            continue
+        beta = args.beta * args.beta_decay ** (r - 1)
+        _collect_round(args, run, r, beta, dagger)
+        data = DistillData.from_paths([*sources, dagger], student_cfg.history)
+        train_idx, val_idx = data.episode_split(train_cfg.val_fraction, train_cfg.seed)
+        student = load_student(run.round_dir(r - 1)).train()  # warm start, normalisation kept from round 0
+        bar, on_epoch = progress(r, train_cfg.round_epochs)
+        curves = fit(
+            student,
+            data,
+            train_idx,
+            val_idx,
+            train_cfg,
+            train_cfg.round_epochs,
+            train_cfg.lr * train_cfg.round_lr_scale,
+            on_epoch,
+        )
+        bar.close()
+        run.save_round(r, student)
+        run.finish_round(r, curves, evaluate(r))
+    export_onnx(load_student(out), out / ONNX_FILE)
+    log(f"tawbc-distill: {out}: best round {run.best_round()} of {len(run.rounds)}; exported {out / ONNX_FILE}")
+    return run
+
+
+def _collect_round(args, run: Run, r: int, beta: float, dagger: Path) -> None:
+    """The previous round's student drives; resumes a round a kill interrupted."""
+    from tawbc_data.collect import CollectConfig, collect
+    from tawbc_data.dataset import Dataset
+
+    have = 0
+    if (dagger / "meta" / "info.json").exists():
+        have = sum(1 for e in Dataset(dagger).meta.get("episodes", [])[: Dataset(dagger).total_episodes] if e.get("round") == r)
+    todo = args.episodes_per_round - have
+    if todo <= 0:
+        return
+    config = CollectConfig(
+        driver=str(run.round_dir(r - 1)),
+        terrain="mix",
+        levels=(0, 9),
+        seed=args.seed + 7919 * r,
+        episode_length_s=args.episode_seconds,
+        beta=beta,
+    )
+    log(f"round {r}: {todo} DAgger episodes, beta {beta:.3f}")
+    collect(
+        config, dagger, todo, workers=args.workers, ray_address=args.ray, append=True, episode_extra={"round": r, "beta": beta}
+    )
+
+
+def export_onnx(student: Student, path: Path) -> None:
+    """ONNX of the deployed student: (o^p (B, 70), o^e (B, 200), h_t (B, H, 70)) -> (mean, std)."""
+    import torch
+
+    student = student.eval()
+    h = student.cfg.history
+    example = (torch.zeros(1, 70), torch.zeros(1, 200), torch.zeros(1, h, 70))
+    tmp = path.with_name(f".{path.name}.tmp")
+    torch.onnx.export(
+        student,
+        example,
+        str(tmp),
+        input_names=["proprio", "extero", "history"],
+        output_names=["mean", "std"],
+        dynamic_axes={
+            "proprio": {0: "batch"},
+            "extero": {0: "batch"},
+            "history": {0: "batch"},
+            "mean": {0: "batch"},
+            "std": {0: "batch"},
+        },
+        dynamo=False,
+    )
+    tmp.replace(path)
+    (path.with_suffix(".json")).write_text(json.dumps({"inputs": ["proprio", "extero", "history"], "history": h}, indent=2))
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,105 @@
+"""Training tensors from collected datasets: inputs, both experts' labels, the gate, masks.
+
+Frames within ``FALL_MARGIN_S`` of the end of an episode that ended in a fall get weight 0:
+once a fall is under way no action recovers it, and the experts' labels there would teach
+noise. Episodes, not frames, are split into training and validation.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from tawbc_data.dataset import Frames, load
+from tawbc_data.dataset import features as F
+
+FALL_MARGIN_S = 0.5
+COLUMNS = (
+    F.OBS_STATE,
+    F.OBS_EXTERO,
+    F.GATE,
+    F.PHYSICS,
+    F.TERMINATED,
+    F.LABEL_MEAN["wbc"],
+    F.LABEL_STD["wbc"],
+    F.LABEL_MEAN["loco"],
+    F.LABEL_STD["loco"],
+)
+
+
+@dataclass
+class Batch:
+    proprio: torch.Tensor  # (B, 70)
+    extero: torch.Tensor  # (B, 200)
+    history: torch.Tensor  # (B, H, 70)
+    privileged: torch.Tensor  # (B, 3)
+    gate: torch.Tensor  # (B,)
+    wbc: tuple[torch.Tensor, torch.Tensor]
+    loco: tuple[torch.Tensor, torch.Tensor]
+    weight: torch.Tensor  # (B,)
+
+
+class DistillData:
+    """All frames of the given datasets as tensors, indexable by frame."""
+
+    def __init__(self, frames: Frames, history: int):
+        self.frames = frames
+        c = frames.columns
+        t = lambda name: torch.from_numpy(np.ascontiguousarray(c[name], dtype=np.float32))  # noqa: E731
+        self.proprio, self.extero, self.privileged = t(F.OBS_STATE), t(F.OBS_EXTERO), t(F.PHYSICS)
+        self.history = torch.from_numpy(np.ascontiguousarray(frames.history(F.OBS_STATE, history), dtype=np.float32))
+        self.gate = t(F.GATE).reshape(-1)
+        self.wbc = (t(F.LABEL_MEAN["wbc"]), t(F.LABEL_STD["wbc"]))
+        self.loco = (t(F.LABEL_MEAN["loco"]), t(F.LABEL_STD["loco"]))
+        self.weight = torch.from_numpy(fall_mask(frames).astype(np.float32))
+
+    @classmethod
+    def from_paths(cls, paths: list[str | Path], history: int) -> DistillData:
+        return cls(load(paths, COLUMNS), history)
+
+    def __len__(self) -> int:
+        return len(self.proprio)
+
+    def batch(self, idx: torch.Tensor) -> Batch:
+        return Batch(
+            self.proprio[idx],
+            self.extero[idx],
+            self.history[idx],
+            self.privileged[idx],
+            self.gate[idx],
+            (self.wbc[0][idx], self.wbc[1][idx]),
+            (self.loco[0][idx], self.loco[1][idx]),
+            self.weight[idx],
+        )
+
+    def episode_split(self, val_fraction: float, seed: int) -> tuple[torch.Tensor, torch.Tensor]:
+        """(train frame indices, validation frame indices), whole episodes on each side."""
+        n_eps = len(self.frames.episode_length)
+        order = np.random.default_rng(seed).permutation(n_eps)
+        n_val = round(val_fraction * n_eps) if n_eps > 1 else 0
+        n_val = min(max(n_val, 1 if n_eps > 1 and val_fraction > 0 else 0), n_eps - 1)
+        val_eps = np.zeros(n_eps, bool)
+        val_eps[order[:n_val]] = True
+        per_frame = val_eps[self.frames.frame_episode()]
+        return torch.from_numpy(np.flatnonzero(~per_frame)), torch.from_numpy(np.flatnonzero(per_frame))
+
+    def normalization(self, idx: torch.Tensor) -> dict[str, tuple[torch.Tensor, torch.Tensor]]:
+        return {
+            "proprio": (self.proprio[idx].mean(0), self.proprio[idx].std(0)),
+            "extero": (self.extero[idx].mean(0), self.extero[idx].std(0)),
+            "privileged": (self.privileged[idx].mean(0), self.privileged[idx].std(0)),
+        }
+
+
+def fall_mask(frames: Frames) -> np.ndarray:
+    """1 for frames to learn from, 0 for the last FALL_MARGIN_S of episodes that ended in a fall."""
+    keep = np.ones(len(frames), bool)
+    margin = round(FALL_MARGIN_S * F.FPS)
+    terminated = frames[F.TERMINATED]
+    for start, length in zip(frames.episode_start, frames.episode_length, strict=True):
+        if terminated[start + length - 1]:
+            keep[max(start + length - margin, start) : start + length] = False
+    return keep

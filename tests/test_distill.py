@@ -1,0 +1,178 @@
+"""The student: encoder structure, the gated KL, training that learns, the run directory, export."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+import torch
+
+from distill.cli import export_onnx
+from distill.cli import main as distill_main
+from distill.data import DistillData, fall_mask
+from distill.loss import distill_loss, gaussian_kl
+from distill.networks import RingEncoder, Student, StudentConfig, TerrainEncoder
+from distill.policy import RunDirError, StudentPolicy, load_student, save_student
+from distill.train import TrainConfig, fit, validate
+from tawbc_data.dataset import features as F
+from tawbc_data.dataset import load
+from tawbc_data.sim.sensing import RING_COUNTS
+
+
+def test_gaussian_kl_matches_torch_distributions():
+    g = torch.Generator().manual_seed(0)
+    mu_p, mu_q = torch.randn(5, 12, generator=g), torch.randn(5, 12, generator=g)
+    std_p, std_q = torch.rand(5, 12, generator=g) + 0.1, torch.rand(5, 12, generator=g) + 0.1
+    want = torch.distributions.kl_divergence(
+        torch.distributions.Normal(mu_p, std_p), torch.distributions.Normal(mu_q, std_q)
+    ).sum(-1)
+    torch.testing.assert_close(gaussian_kl(mu_p, std_p, mu_q, std_q), want)
+    assert torch.allclose(gaussian_kl(mu_p, std_p, mu_p, std_p), torch.zeros(5), atol=1e-6)
+
+
+def test_the_gate_picks_the_teacher():
+    n, std = 4, torch.full((4, 12), 0.2)
+    wbc, loco = (torch.zeros(n, 12), std), (torch.ones(n, 12), std)
+    student_mean = torch.zeros(n, 12)  # agrees with pi_s, 1 away from pi_l
+    on_flat = distill_loss(student_mean, std, torch.ones(n), wbc, loco)
+    on_stairs = distill_loss(student_mean, std, torch.zeros(n), wbc, loco)
+    assert float(on_flat) == pytest.approx(0.0, abs=1e-6)
+    assert float(on_stairs) == pytest.approx(12 * 1.0 / (2 * 0.2**2), rel=1e-5)
+    # ablation (e): pi_s labels everything, whatever the gate
+    assert float(distill_loss(student_mean, std, torch.zeros(n), wbc, loco, mode="wbc")) == pytest.approx(0.0, abs=1e-6)
+    # masked frames do not count
+    w = torch.tensor([1.0, 0.0, 0.0, 0.0])
+    gate = torch.tensor([1.0, 0.0, 0.0, 0.0])
+    assert float(distill_loss(student_mean, std, gate, wbc, loco, weight=w)) == pytest.approx(0.0, abs=1e-6)
+
+
+def test_ring_convolutions_are_circular_and_shift_equivariant():
+    enc = RingEncoder(StudentConfig())
+    conv = enc.convs[0]
+    x = torch.randn(3, 1, RING_COUNTS[0])
+    shifted = torch.roll(x, 1, dims=-1)
+    torch.testing.assert_close(conv(shifted), torch.roll(conv(x), 1, dims=-1))
+
+
+def test_the_foot_encoder_is_shared_by_the_four_feet():
+    enc = TerrainEncoder(StudentConfig())
+    rings = torch.randn(2, 4, 50)
+    z = enc(rings.reshape(2, 200)).reshape(2, 4, 20)
+    swapped = enc(rings[:, [2, 0, 3, 1]].reshape(2, 200)).reshape(2, 4, 20)
+    torch.testing.assert_close(swapped, z[:, [2, 0, 3, 1]])
+    assert TerrainEncoder(StudentConfig(terrain="none"))(torch.randn(2, 200)).shape == (2, 0)
+    assert TerrainEncoder(StudentConfig(terrain="flat"))(torch.randn(2, 200)).shape == (2, 80)
+
+
+def test_fall_frames_are_masked(small_dataset):
+    frames = load(small_dataset)
+    keep = fall_mask(frames)
+    for start, n in zip(frames.episode_start, frames.episode_length, strict=True):
+        fell = frames[F.TERMINATED][start + n - 1]
+        assert keep[start : start + n].all() != fell
+        if fell:
+            assert not keep[start + n - 1] and keep[start] == (n > 25)
+
+
+def _tiny_student_and_data(dataset):
+    data = DistillData.from_paths([dataset], 10)
+    student = Student(StudentConfig(actor_hidden=(64, 64), adapt_hidden=(64,)))
+    idx = torch.arange(len(data))
+    student.set_normalization(data.normalization(idx))
+    return student, data, idx
+
+
+def test_distillation_learns_the_teacher(small_dataset):
+    student, data, idx = _tiny_student_and_data(small_dataset)
+    before = validate(student, data, idx, "gated")["val_kl"]
+    fit(student, data, idx, idx, TrainConfig(epochs=40, batch_size=128, lr=3e-3), epochs=40, lr=3e-3)
+    after = validate(student, data, idx, "gated")["val_kl"]
+    assert after < 0.2 * before, (before, after)
+
+
+def test_checkpoints_round_trip_as_tensors_and_bad_files_get_one_error(small_dataset, tmp_path):
+    student, data, idx = _tiny_student_and_data(small_dataset)
+    run = tmp_path / "run"
+    save_student(student, run / "model.safetensors")
+    (run / "run.json").write_text(json.dumps({"student": student.cfg.as_json()}))
+    loaded = load_student(run)
+    b = data.batch(idx[:8])
+    torch.testing.assert_close(loaded(b.proprio, b.extero, b.history), student.eval()(b.proprio, b.extero, b.history))
+    (run / "model.safetensors").write_bytes(b"not a checkpoint")
+    with pytest.raises(RunDirError, match="not a readable safetensors file"):
+        load_student(run)
+    with pytest.raises(RunDirError, match="missing"):
+        load_student(tmp_path / "nothing")
+
+
+def test_the_policy_keeps_the_observed_history(small_dataset):
+    student, _, _ = _tiny_student_and_data(small_dataset)
+    policy = StudentPolicy(student.eval())
+    frames = load(small_dataset)
+    obs = [{"proprio": frames[F.OBS_STATE][i : i + 1], "extero": frames[F.OBS_EXTERO][i : i + 1]} for i in range(12)]
+    policy.reset(1)
+    for i in range(12):
+        mean, std = policy.act(obs[i], [{}])
+    # the last call saw h = frames 1..10 (the 10 before frame 11) -> same as the dataset's history
+    h = torch.from_numpy(frames.history(F.OBS_STATE, 10)[11:12])
+    want, _ = student(torch.from_numpy(frames[F.OBS_STATE][11:12]), torch.from_numpy(frames[F.OBS_EXTERO][11:12]), h)
+    np.testing.assert_allclose(mean, want.detach().numpy(), atol=1e-6)
+    assert std.shape == (1, 12)
+
+
+def test_onnx_export_matches_pytorch(small_dataset, tmp_path):
+    import onnxruntime as ort
+
+    student, data, idx = _tiny_student_and_data(small_dataset)
+    export_onnx(student, tmp_path / "student.onnx")
+    sess = ort.InferenceSession(str(tmp_path / "student.onnx"), providers=["CPUExecutionProvider"])
+    b = data.batch(idx[:16])
+    mean, std = sess.run(None, {"proprio": b.proprio.numpy(), "extero": b.extero.numpy(), "history": b.history.numpy()})
+    want_mean, want_std = student.eval()(b.proprio, b.extero, b.history)
+    np.testing.assert_allclose(mean, want_mean.detach().numpy(), atol=1e-5)
+    np.testing.assert_allclose(std, want_std.detach().numpy(), atol=1e-5)
+
+
+@pytest.mark.slow
+def test_offline_then_dagger_run_resumes_and_is_a_policy_everywhere(small_dataset, tmp_path):
+    from tawbc_data.collect import main as collect_main
+    from tawbc_data.evaluate import main as eval_main
+
+    out = tmp_path / "run"
+    common = ["--dataset", str(small_dataset), "--out", str(out), "--epochs", "2", "--round-epochs", "1", "--batch-size", "256"]
+    common += [
+        "--episodes-per-round",
+        "1",
+        "--episode-seconds",
+        "2",
+        "--eval-episodes",
+        "1",
+        "--eval-levels",
+        "0-0",
+        "--eval-seconds",
+        "2",
+    ]
+    assert distill_main([*common, "--dagger-rounds", "1"]) == 0
+    run = json.loads((out / "run.json").read_text())
+    assert [r["round"] for r in run["rounds"]] == [0, 1]
+    first = (out / "rounds" / "round_000" / "model.safetensors").read_bytes()
+    assert distill_main([*common, "--dagger-rounds", "2"]) == 1  # exists: needs --resume
+    assert distill_main([*common, "--dagger-rounds", "2", "--resume"]) == 0
+    run = json.loads((out / "run.json").read_text())
+    assert [r["round"] for r in run["rounds"]] == [0, 1, 2]
+    assert (out / "rounds" / "round_000" / "model.safetensors").read_bytes() == first  # finished rounds untouched
+    best = max(run["rounds"], key=lambda r: (r["score"], r["round"]))
+    assert run["best_round"] == best["round"]
+    assert (out / "model.safetensors").read_bytes() == (
+        out / "rounds" / f"round_{best['round']:03d}" / "model.safetensors"
+    ).read_bytes()
+    dagger = load(out / "dagger")
+    assert [m["round"] for m in dagger.episode_meta] == [1, 2]
+    assert (out / "curves.csv").exists() and (out / "curves.png").exists() and (out / "student.onnx").exists()
+    # the run directory is a policy for tawbc-eval and tawbc-collect
+    assert eval_main(["--policy", str(out), "--terrain", "flat", "--levels", "0", "--episodes", "1", "--targets-per-episode", "1",
+                      "--out", str(tmp_path / "eval")]) == 0  # fmt: skip
+    assert json.loads((tmp_path / "eval" / "metrics.json").read_text())["cells"]["flat"]["0"]["episodes"] == 1
+    assert collect_main(["--policy", str(out), "--episodes", "1", "--episode-seconds", "1", "--out", str(tmp_path / "c")]) == 0
+    assert load(tmp_path / "c").episode_meta[0]["driver"] == "run"
