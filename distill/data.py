@@ -48,9 +48,11 @@ class DistillData:
     def __init__(self, frames: Frames, history: int):
         self.frames = frames
         c = frames.columns
-        t = lambda name: torch.from_numpy(np.ascontiguousarray(c[name], dtype=np.float32))  # noqa: E731
+        t = lambda name: torch.tensor(np.asarray(c[name], dtype=np.float32))  # noqa: E731  (a writable copy)
         self.proprio, self.extero, self.privileged = t(F.OBS_STATE), t(F.OBS_EXTERO), t(F.PHYSICS)
-        self.history = torch.from_numpy(np.ascontiguousarray(frames.history(F.OBS_STATE, history), dtype=np.float32))
+        # h_t is gathered per batch from the frame rows (as Frames.history builds it), not stored H times
+        self.history_length = history
+        self.first_row = torch.from_numpy(np.repeat(frames.episode_start, frames.episode_length))
         self.gate = t(F.GATE).reshape(-1)
         self.wbc = (t(F.LABEL_MEAN["wbc"]), t(F.LABEL_STD["wbc"]))
         self.loco = (t(F.LABEL_MEAN["loco"]), t(F.LABEL_STD["loco"]))
@@ -67,13 +69,18 @@ class DistillData:
         return Batch(
             self.proprio[idx],
             self.extero[idx],
-            self.history[idx],
+            self.history(idx),
             self.privileged[idx],
             self.gate[idx],
             (self.wbc[0][idx], self.wbc[1][idx]),
             (self.loco[0][idx], self.loco[1][idx]),
             self.weight[idx],
         )
+
+    def history(self, idx: torch.Tensor) -> torch.Tensor:
+        """(B, H, 70): o^p of frames t-H .. t-1, clamped to the episode's first frame."""
+        rows = idx[:, None] + torch.arange(-self.history_length, 0)[None, :]
+        return self.proprio[torch.maximum(rows, self.first_row[idx][:, None])]
 
     def episode_split(self, val_fraction: float, seed: int) -> tuple[torch.Tensor, torch.Tensor]:
         """(train frame indices, validation frame indices), whole episodes on each side."""

@@ -204,6 +204,7 @@ def run_episode(config: CollectConfig, spec: EpisodeSpec) -> EpisodeResult:
         "fell": bool(terminated),
         "mjcf_sha256": mjcf_hash(env.course),
         "course": course_meta(env.config.course_spec()),
+        "exteroception": config.exteroception,
         "physics": env.physics_params,
     }
     return EpisodeResult(spec, buf.columns(), task_name(config.driver_name, spec.terrain, spec.level), meta)

@@ -176,3 +176,10 @@ def test_offline_then_dagger_run_resumes_and_is_a_policy_everywhere(small_datase
     assert json.loads((tmp_path / "eval" / "metrics.json").read_text())["cells"]["flat"]["0"]["episodes"] == 1
     assert collect_main(["--policy", str(out), "--episodes", "1", "--episode-seconds", "1", "--out", str(tmp_path / "c")]) == 0
     assert load(tmp_path / "c").episode_meta[0]["driver"] == "run"
+
+
+def test_batch_history_equals_the_dataset_history(small_dataset):
+    data = DistillData.from_paths([small_dataset], 10)
+    want = load(small_dataset).history(F.OBS_STATE, 10)
+    idx = torch.arange(len(data))
+    np.testing.assert_array_equal(data.history(idx).numpy(), want)

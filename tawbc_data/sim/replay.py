@@ -61,7 +61,11 @@ class RobotShapes:
                 "cylinder": np.array([2 * s[0], 2 * s[0], 2 * s[1]]),
             }[kind]
             body = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, model.geom_bodyid[g]) or ""
-            name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_GEOM, g) or f"{body}_geom{g}"
+            name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_GEOM, g) or body  # unnamed: its body's name
+            taken = {sh.name for sh in shapes}
+            k = 1
+            while name in taken:
+                name, k = f"{body}_{k}", k + 1
             shapes.append(Shape(name, body, kind, size.astype(np.float64), model.geom_rgba[g].copy()))
             self.geom_ids.append(g)
         self.shapes: list[Shape] = shapes
