@@ -141,6 +141,46 @@ def task_name(driver: str, terrain: str, level: int) -> str:
     return f"{driver} drives on {terrain} level {level}"
 
 
+def observed_state(obs: dict, info: dict, env: B2Z1Env) -> dict:
+    """The features of a frame that describe the state before the step (no action, labels
+    or step results): what tawbc-collect stores and what a live replay shows."""
+    d = env.data
+    return {
+        F.OBS_STATE: obs["proprio"],
+        F.OBS_EXTERO: obs["extero"].reshape(-1),
+        F.GATE: info["gate"],
+        F.BASE_COMMAND: info["base_command"],
+        F.EE_GOAL_WORLD: np.concatenate([info["ee_goal_pos"], info["ee_goal_quat"]]),
+        F.EE_GOAL_FRAME: np.concatenate([env.goal.end_pos, env.goal.end_quat]),
+        F.EE_POSE: np.concatenate([info["ee_pos"], info["ee_quat"]]),
+        F.FCP: np.append(info["fcp_normal"], info["fcp_offset"]),
+        F.BASE_POSE: np.concatenate([info["base_pos"], info["base_quat"]]),
+        F.BASE_VEL: np.concatenate([info["base_lin_vel"], info["base_ang_vel"]]),
+        F.FOOT_POS: info["foot_pos"].reshape(-1),
+        F.CONTACT: info["contact"],
+        F.CONTACT_FORCE: info["contact_forces"].reshape(-1),
+        F.TERRAIN_TYPE: TERRAIN_TYPES.index(info["terrain_type"]),
+        F.TERRAIN_LEVEL: info["terrain_level"],
+        F.PHYSICS: (info["friction"], info["payload"], info["motor_strength"]),
+        F.QPOS: d.qpos.copy(),  # the step moves d in place
+        F.QVEL: d.qvel.copy(),
+    }
+
+
+def episode_meta(env: B2Z1Env, seed: int, driver: str, fell: bool) -> dict:
+    return {
+        "seed": seed,
+        "driver": driver,
+        "terrain": env.config.terrain,
+        "level": env.config.level,
+        "fell": fell,
+        "mjcf_sha256": mjcf_hash(env.course),
+        "course": course_meta(env.config.course_spec()),
+        "exteroception": env.config.exteroception,
+        "physics": env.physics_params,
+    }
+
+
 def run_episode(config: CollectConfig, spec: EpisodeSpec) -> EpisodeResult:
     """Simulate one episode; the driver acts, both experts label every frame."""
     env = B2Z1Env(config.env_config(spec.terrain, spec.level))
@@ -150,11 +190,9 @@ def run_episode(config: CollectConfig, spec: EpisodeSpec) -> EpisodeResult:
     noise = ActionNoise(config.action_noise / env.config.action_scale, config.noise_tau, np.random.default_rng([spec.seed, 7]))
     feats = F.features(config.exteroception)
     buf = EpisodeBuffer(feats, env.max_steps)
-    terrain_index = TERRAIN_TYPES.index(spec.terrain)
     obs, info = env.reset(seed=spec.seed)
     for policy in {id(p): p for p in (*experts.values(), driver)}.values():
         policy.reset(1)
-    d = env.data
     while True:
         batch = batch_obs([obs])
         labels = {name: p.act(batch, [info]) for name, p in experts.items()}
@@ -162,29 +200,7 @@ def run_episode(config: CollectConfig, spec: EpisodeSpec) -> EpisodeResult:
         if config.beta > 0 and mix_rng.random() < config.beta:  # DAgger mixing: the gated expert acts
             mean = labels["wbc" if info["gate"] else "loco"][0][0]
         eps = noise.step()
-        frame = {
-            F.OBS_STATE: obs["proprio"],
-            F.OBS_EXTERO: obs["extero"].reshape(-1),
-            F.GATE: info["gate"],
-            F.ACTION: mean + eps,
-            F.ACTION_MEAN: mean,
-            F.ACTION_NOISE: eps,
-            F.BASE_COMMAND: info["base_command"],
-            F.EE_GOAL_WORLD: np.concatenate([info["ee_goal_pos"], info["ee_goal_quat"]]),
-            F.EE_GOAL_FRAME: np.concatenate([env.goal.end_pos, env.goal.end_quat]),
-            F.EE_POSE: np.concatenate([info["ee_pos"], info["ee_quat"]]),
-            F.FCP: np.append(info["fcp_normal"], info["fcp_offset"]),
-            F.BASE_POSE: np.concatenate([info["base_pos"], info["base_quat"]]),
-            F.BASE_VEL: np.concatenate([info["base_lin_vel"], info["base_ang_vel"]]),
-            F.FOOT_POS: info["foot_pos"].reshape(-1),
-            F.CONTACT: info["contact"],
-            F.CONTACT_FORCE: info["contact_forces"].reshape(-1),
-            F.TERRAIN_TYPE: terrain_index,
-            F.TERRAIN_LEVEL: spec.level,
-            F.PHYSICS: (info["friction"], info["payload"], info["motor_strength"]),
-            F.QPOS: d.qpos.copy(),  # the step below moves d in place
-            F.QVEL: d.qvel.copy(),
-        }
+        frame = {**observed_state(obs, info, env), F.ACTION: mean + eps, F.ACTION_MEAN: mean, F.ACTION_NOISE: eps}
         for name, (m, s) in labels.items():
             frame[F.LABEL_MEAN[name]], frame[F.LABEL_STD[name]] = m[0], s[0]
         obs, reward, terminated, truncated, info = env.step(mean + eps)
@@ -196,17 +212,7 @@ def run_episode(config: CollectConfig, spec: EpisodeSpec) -> EpisodeResult:
         buf.add(frame)
         if terminated or truncated:
             break
-    meta = {
-        "seed": spec.seed,
-        "driver": config.driver_name,
-        "terrain": spec.terrain,
-        "level": spec.level,
-        "fell": bool(terminated),
-        "mjcf_sha256": mjcf_hash(env.course),
-        "course": course_meta(env.config.course_spec()),
-        "exteroception": config.exteroception,
-        "physics": env.physics_params,
-    }
+    meta = episode_meta(env, spec.seed, config.driver_name, bool(terminated))
     return EpisodeResult(spec, buf.columns(), task_name(config.driver_name, spec.terrain, spec.level), meta)
 
 
@@ -353,6 +359,14 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--mcap", action="store_true", help="also write one MCAP log per episode (Foxglove schemas) under <out>/mcap/")
     p.add_argument("--resume", action="store_true", help="continue an existing dataset of this run up to --episodes")
+    p.add_argument(
+        "--rerun",
+        nargs="?",
+        const="",
+        default=None,
+        metavar="TARGET",
+        help="stream each finished episode to Rerun: a spawned viewer, a rerun+http:// URL, or a folder of .rrd files",
+    )
     return p
 
 
@@ -388,11 +402,12 @@ def collect(
     progress: bool = True,
     append: bool = False,
     episode_extra: dict | None = None,
+    rerun: str | None = None,
 ) -> dict:
     """Fill the dataset at ``out`` up to ``episodes`` episodes (``resume``: continue a run with
     the same settings), or with ``append`` add ``episodes`` more to any dataset of the same
-    schema and env config (DAgger rounds). ``episode_extra`` joins each episode's metadata.
-    Returns a summary."""
+    schema and env config (DAgger rounds). ``episode_extra`` joins each episode's metadata;
+    ``rerun`` streams each committed episode's scene (see viz.live). Returns a summary."""
     from tawbc_data.dataset.writer import DatasetWriter
 
     meta = dataset_meta(config)
@@ -408,12 +423,19 @@ def collect(
                 )
             start = writer.total_episodes
             target = start + episodes if append else episodes
-            return _fill(writer, runner, list(range(start, target)), target, meta, mcap, progress, episode_extra or {})
+            live = None
+            if rerun is not None:
+                from viz.live import LiveStream
+
+                live = LiveStream(rerun, out.name)
+            return _fill(writer, runner, list(range(start, target)), target, meta, mcap, progress, episode_extra or {}, live)
     finally:
         runner.close()
 
 
-def _fill(writer, runner, indices: list[int], target: int, meta: dict, mcap: bool, progress: bool, extra: dict) -> dict:
+def _fill(
+    writer, runner, indices: list[int], target: int, meta: dict, mcap: bool, progress: bool, extra: dict, live=None
+) -> dict:
     from tqdm import tqdm
 
     out = writer.root
@@ -429,7 +451,9 @@ def _fill(writer, runner, indices: list[int], target: int, meta: dict, mcap: boo
             write_episode_mcap(
                 out, writer.total_episodes, result.columns, episode_meta, meta["env_config"]["exteroception"] == "rings"
             )
-        writer.append_episode(result.columns, result.task, episode_meta)
+        index = writer.append_episode(result.columns, result.task, episode_meta)
+        if live is not None:
+            live.send(index, result.columns, episode_meta)
         frames += len(result.columns[F.ACTION])
         falls += result.meta["fell"]
         rate = frames / max(time.perf_counter() - t0, 1e-9)
@@ -455,7 +479,7 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     out = Path(args.out or Path("rollouts") / config.driver_name)
     try:
-        s = collect(config, out, args.episodes, args.workers, args.ray, args.resume, args.mcap)
+        s = collect(config, out, args.episodes, args.workers, args.ray, args.resume, args.mcap, rerun=args.rerun)
     except DatasetError as err:
         print(f"tawbc-collect: error: {err}", file=sys.stderr)
         return 1

@@ -27,6 +27,9 @@ import mujoco
 import numpy as np
 
 from tawbc_data import metrics as M
+from tawbc_data.collect import episode_meta, observed_state
+from tawbc_data.dataset import features as F
+from tawbc_data.dataset.episode import EpisodeBuffer
 from tawbc_data.experts import POLICY_NAMES, is_policy_spec, load_policy
 from tawbc_data.experts.protocol import batch_obs
 from tawbc_data.sim import robot as R
@@ -37,6 +40,21 @@ from tawbc_data.sim.rotations import geodesic_angle, mat_from_quat, rpy_from_mat
 from tawbc_data.sim.terrain import NUM_LEVELS, TERRAIN_TYPES
 
 REACH_MOVE_S, REACH_HOLD_S, REACH_CHECK_S = 1.5, 1.5, 0.5
+# what a live replay of an evaluation episode needs (tawbc-eval runs no labelling experts)
+_LIVE = (F.OBS_STATE, F.OBS_EXTERO, F.GATE, F.BASE_COMMAND, F.EE_GOAL_WORLD, F.EE_GOAL_FRAME, F.EE_POSE, F.FCP, F.BASE_POSE)
+_LIVE += (
+    F.BASE_VEL,
+    F.FOOT_POS,
+    F.CONTACT,
+    F.CONTACT_FORCE,
+    F.TERRAIN_TYPE,
+    F.TERRAIN_LEVEL,
+    F.PHYSICS,
+    F.QPOS,
+    F.QVEL,
+    F.REWARD,
+)
+LIVE_FEATURES = {k: v for k, v in F.features().items() if k in _LIVE}
 
 
 @dataclass
@@ -70,17 +88,24 @@ class EpisodeLog:
         self.pitch.append(rpy_from_mat(mat_from_quat(info["base_quat"]))[1])
 
 
-def run_episode(env: B2Z1Env, policy, seed: int) -> EpisodeLog:
+def run_episode(env: B2Z1Env, policy, seed: int, live=None, index: int = 0) -> EpisodeLog:
+    """One evaluation episode; with ``live`` (a viz.live.LiveStream) its scene is streamed."""
     obs, info = env.reset(seed=seed)
     policy.reset(1)
     log = EpisodeLog()
+    buf = EpisodeBuffer(LIVE_FEATURES, env.max_steps) if live is not None else None
     while True:
         mean, _ = policy.act(batch_obs([obs]), [info])
         prev_feet = info["foot_pos"]
-        obs, _, terminated, truncated, info = env.step(mean[0])
+        state = observed_state(obs, info, env) if buf is not None else None
+        obs, reward, terminated, truncated, info = env.step(mean[0])
         log.record(info, prev_feet)
+        if buf is not None:
+            buf.add({**state, F.REWARD: reward})
         if terminated or truncated:
             log.fell = bool(info["fall"] or info["numerical_instability"])
+            if live is not None:
+                live.send(index, buf.columns(), episode_meta(env, seed, policy.name, log.fell))
             return log
 
 
@@ -225,6 +250,14 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--targets", type=int, default=1000, help="reach-test targets (default 1000)")
     parser.add_argument("--bottle", type=int, default=0, help="also try N standing grasps 0.10 m above the ground")
     parser.add_argument("--out", required=True, help="output folder for metrics.json and metrics.md")
+    parser.add_argument(
+        "--rerun",
+        nargs="?",
+        const="",
+        default=None,
+        metavar="TARGET",
+        help="stream each episode to Rerun: a spawned viewer, a rerun+http:// URL, or a folder of .rrd files",
+    )
     args = parser.parse_args(argv)
     try:
         if not is_policy_spec(args.policy):
@@ -248,13 +281,21 @@ def main(argv: list[str] | None = None) -> int:
     seconds = args.targets_per_episode * EE_GOAL_INTERVAL
     results: dict = {"policy": args.policy, "seed": args.seed, "episodes": args.episodes, "cells": {}, "l_ter": {}}
     start = time.perf_counter()
-    n_cells, done = len(terrains) * len(levels), 0
+    n_cells, done, episodes_done = len(terrains) * len(levels), 0, 0
+    live = None
+    if args.rerun is not None:
+        from viz.live import LiveStream
+
+        live = LiveStream(args.rerun, f"eval-{Path(args.policy).name}")
     for terrain in terrains:
         results["cells"][terrain] = {}
         for level in levels:
             env = B2Z1Env(EnvConfig(terrain=terrain, level=level, episode_length_s=seconds))
             policy = load_policy(args.policy, env.course)
-            logs = [run_episode(env, policy, args.seed + 1000 * level + i) for i in range(args.episodes)]
+            logs = []
+            for i in range(args.episodes):
+                logs.append(run_episode(env, policy, args.seed + 1000 * level + i, live, len(logs) + episodes_done))
+            episodes_done += len(logs)
             m = cell_metrics(logs)
             results["cells"][terrain][str(level)] = m
             done += 1

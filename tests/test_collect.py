@@ -83,6 +83,21 @@ def test_cli_errors(tmp_path, small_dataset, capsys):
     assert not (tmp_path / "x").exists()
 
 
+def test_resuming_a_corrupt_dataset_fails_naming_the_file_and_changes_nothing(tmp_path, small_dataset, capsys):
+    import shutil
+
+    root = tmp_path / "ds"
+    shutil.copytree(small_dataset, root)
+    data = root / "data" / "chunk-000" / "file-000.parquet"
+    data.write_bytes(data.read_bytes()[:-100])  # truncated
+    before = {p: p.read_bytes() for p in root.rglob("*") if p.is_file()}
+    args = ["--expert", "wbc", "--terrain", "mix", "--levels", "0-4", "--seed", "3", "--episode-seconds", "2", "--episodes", "5"]
+    assert main([*args, "--resume", "--out", str(root)]) == 1
+    err = capsys.readouterr().err
+    assert "file-000.parquet: not a readable parquet file" in err and err.count("\n") == 1
+    assert {p: p.read_bytes() for p in root.rglob("*") if p.is_file()} == before
+
+
 @pytest.mark.slow
 def test_two_workers_write_the_same_dataset_as_one(tmp_path, small_dataset):
     config = CollectConfig(driver="wbc", **SMALL_RUN)

@@ -102,3 +102,28 @@ def test_a_missing_episode_gets_one_clear_error(small_dataset, tmp_path, capsys)
     assert main([str(small_dataset), "--episode", "99", "--out", str(tmp_path / "x.rrd")]) == 1
     assert "has no episode 99" in capsys.readouterr().err
     assert main([str(tmp_path), "--out", str(tmp_path / "x.rrd")]) == 1
+
+
+def test_collect_streams_each_finished_episode_live(tmp_path):
+    from tawbc_data.collect import main as collect_main
+
+    live = tmp_path / "live"
+    args = ["--expert", "wbc", "--episodes", "2", "--episode-seconds", "1", "--out", str(tmp_path / "ds"), "--rerun", str(live)]
+    assert collect_main(args) == 0
+    frames = load(tmp_path / "ds")
+    for ep, n in enumerate(frames.episode_length):
+        data = _read(live / f"episode_{ep:06d}.rrd")
+        assert sorted(data["/plots/E_eep"]["step"]) == list(range(n))
+        assert "/world/foot_rings/RR" in data
+
+
+def test_eval_streams_each_episode_live(tmp_path):
+    from tawbc_data.evaluate import main as eval_main
+
+    live = tmp_path / "live"
+    args = ["--policy", "loco", "--terrain", "stairs_up", "--levels", "2", "--episodes", "2", "--targets-per-episode", "1"]
+    assert eval_main([*args, "--out", str(tmp_path / "eval"), "--rerun", str(live)]) == 0
+    for ep in range(2):
+        data = _read(live / f"episode_{ep:06d}.rrd")
+        assert len(data["/plots/E_v"]["step"]) > 0
+        assert "/world/robot/trunk" in data and "/world/fcp" in data

@@ -116,7 +116,7 @@ class DatasetWriter:
             raise M.DatasetError(f"{self.root / M.TAWBC_PATH}: lists fewer episodes than info.json's {n_eps}")
         self.meta["episodes"] = self.meta["episodes"][:n_eps]
         tasks_path = self.root / M.TASKS_PATH
-        self.tasks = list(pd.read_parquet(tasks_path).index) if tasks_path.exists() else []
+        self.tasks = list(_read_parquet(tasks_path).to_pandas().index) if tasks_path.exists() else []
         self.total_frames = n_frames
         self.stats = None
         self.data_file, self.episodes_file = (0, 0), (0, 0)
