@@ -2,7 +2,8 @@
 
 Reads any dataset the toolkit writes (DAgger rounds included) and writes a recording
 (``--out FILE.rrd``, open it with ``rerun FILE.rrd``), or shows it in a spawned viewer
-(``--spawn``) or serves it to a browser viewer on localhost (``--serve``).
+(``--spawn``) or serves it to a web viewer (``--serve``; Rerun binds its servers on all
+interfaces, so use it on a trusted network only).
 """
 
 from __future__ import annotations
@@ -43,7 +44,11 @@ def main(argv: list[str] | None = None) -> int:
     where = p.add_mutually_exclusive_group()
     where.add_argument("--out", help="write the recording to this .rrd file (default <dataset>/episode_<I>.rrd)")
     where.add_argument("--spawn", action="store_true", help="show it in a new Rerun viewer")
-    where.add_argument("--serve", action="store_true", help="serve it to a web viewer on localhost")
+    where.add_argument(
+        "--serve",
+        action="store_true",
+        help="serve it over gRPC (port 9876) with a web viewer (port 9090); Rerun binds these on all interfaces",
+    )
     args = p.parse_args(argv)
     try:
         import rerun as rr
@@ -53,10 +58,11 @@ def main(argv: list[str] | None = None) -> int:
             if args.spawn:
                 rec.spawn()
             else:
-                rec.serve_web_viewer(open_browser=False, connect_to=rec.serve_grpc(server_memory_limit="1GB"))
+                url = rec.serve_grpc(server_memory_limit="1GB")
+                rr.serve_web_viewer(open_browser=False, connect_to=url)
             record_episode(args.dataset, args.episode, rec=rec)
             if args.serve:
-                print("tawbc-viz: serving on localhost; Ctrl-C to stop", file=sys.stderr)
+                print(f"tawbc-viz: serving {url} and a web viewer on port 9090; Ctrl-C to stop", file=sys.stderr)
                 import time
 
                 while True:

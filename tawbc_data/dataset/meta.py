@@ -32,9 +32,9 @@ TAWBC_META_VERSION = 1
 CHUNKS_SIZE = 1000  # files per chunk folder, as lerobot
 # A data file rolls over past this size (lerobot's default is 100 MB). Each commit rewrites
 # the last file, so the write amplification is about half the file size over the episode
-# size: 20 MB keeps it near 4x for 1000-frame episodes (benchmarks/dataset_io.py).
-DATA_FILE_SIZE_MB = 20
-EPISODES_FILE_SIZE_MB = 20
+# size: 8 MB keeps it near 2x for 1000-frame episodes (about 2 MB each).
+DATA_FILE_SIZE_MB = 8
+EPISODES_FILE_SIZE_MB = 8
 
 INFO_PATH = "meta/info.json"
 STATS_PATH = "meta/stats.json"
