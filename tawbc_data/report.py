@@ -1,0 +1,267 @@
+"""tawbc-report: the paper's metrics and tables from logged episodes, without re-simulating.
+
+Reads datasets (tawbc-collect's, DAgger rounds', ...) and computes, grouped by the policy
+that drove each episode, per terrain type and level: E_v, E_yaw, E_eep, E_eeo (frame-pooled,
+per-frame errors from the logged state), r_c (contact phases from the logged foot forces and
+foot velocities), base pitch range (per episode, averaged), success (episodes without a
+fall) and l_ter per type. Writes ``report.md`` (a Table II-like summary per policy and the
+per-cell table), ``cells.csv``, ``table.csv`` and PNG plots (success against terrain level
+per type; tracking-error distributions; base pitch over time).
+
+Frame t of a dataset holds the state before step t; the per-frame errors are taken there,
+and a foot's velocity over step t from frames t and t + 1 (so an episode's last frame has
+none), which is why figures can differ slightly from tawbc-eval's on the same episodes.
+A metric whose features a dataset lacks is reported as missing, naming the feature; the
+others are still computed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import sys
+from collections import defaultdict
+from pathlib import Path
+
+import numpy as np
+
+from tawbc_data import metrics as M
+from tawbc_data.dataset import DatasetError, find_datasets
+from tawbc_data.dataset import features as F
+from tawbc_data.sim.rotations import mat_from_quat, rpy_from_mat
+from tawbc_data.sim.terrain import TERRAIN_TYPES
+
+METRIC_FEATURES = {
+    "E_v": (F.BASE_POSE, F.BASE_VEL, F.BASE_COMMAND),
+    "E_yaw": (F.BASE_POSE, F.BASE_VEL, F.BASE_COMMAND),
+    "E_eep": (F.EE_POSE, F.EE_GOAL_WORLD),
+    "E_eeo": (F.EE_POSE, F.EE_GOAL_WORLD),
+    "r_c": (F.CONTACT_FORCE, F.FOOT_POS),
+    "pitch_range": (F.BASE_POSE,),
+}
+FRAME_METRICS = ("E_v", "E_yaw", "E_eep", "E_eeo")
+COLUMNS = ("success", "E_v", "E_yaw", "E_eep", "E_eeo", "r_c", "pitch_range")
+
+
+def episode_records(paths: list[str | Path]) -> tuple[list[dict], list[str]]:
+    """One record per logged episode (sums to pool later), and the problems found."""
+    from tawbc_data.dataset import Dataset
+
+    records, problems = [], []
+    roots = [r for p in paths for r in find_datasets(p)]
+    for root in roots:
+        ds = Dataset(root)
+        available = set(ds.features)
+        computable = [m for m, need in METRIC_FEATURES.items() if all(f in available for f in need)]
+        for m, need in METRIC_FEATURES.items():
+            if m not in computable:
+                missing = [f for f in need if f not in available]
+                problems.append(f"{root / 'meta/info.json'}: {m} not computed: feature(s) {', '.join(missing)} missing")
+        names = sorted({f for m in computable for f in METRIC_FEATURES[m]})
+        cols = ds.read(names) if names else {}
+        entries = ds.meta.get("episodes", [])
+        for e in range(ds.total_episodes):
+            start, n = int(ds.episodes["dataset_from_index"][e]), int(ds.episodes["length"][e])
+            meta = entries[e] if e < len(entries) else {}
+            c = {k: v[start : start + n].astype(np.float64) for k, v in cols.items()}
+            rec = {"dataset": str(root), "episode": e, "frames": n, "driver": meta.get("driver", "unknown")}
+            rec.update(terrain=meta.get("terrain", "unknown"), level=meta.get("level", -1), fell=bool(meta.get("fell", False)))
+            rec.update(_episode_sums(c, computable))
+            records.append(rec)
+    return records, problems
+
+
+def _episode_sums(c: dict[str, np.ndarray], computable: list[str]) -> dict:
+    out: dict = {}
+    if "E_v" in computable or "E_eep" in computable:
+        base, vel = c.get(F.BASE_POSE), c.get(F.BASE_VEL)
+        ee, goal = c.get(F.EE_POSE), c.get(F.EE_GOAL_WORLD)
+        if "E_v" in computable:
+            heading, yaw_rate = M.heading_velocities(base[:, 3:], vel[:, :3], vel[:, 3:])
+            cmd = c[F.BASE_COMMAND]
+            out["sum_E_v"] = float(np.hypot(heading[:, 0] - cmd[:, 0], heading[:, 1]).sum())
+            out["sum_E_yaw"] = float(np.abs(yaw_rate - cmd[:, 1]).sum())
+        if "E_eep" in computable:
+            out["sum_E_eep"] = float(np.linalg.norm(ee[:, :3] - goal[:, :3], axis=1).sum())
+            out["sum_E_eeo"] = float(M.geodesic_angles(ee[:, 3:], goal[:, 3:]).sum())
+    if "r_c" in computable:
+        n = len(c[F.FOOT_POS])
+        feet = c[F.FOOT_POS].reshape(n, 4, 3)
+        vel = np.diff(feet, axis=0) * F.FPS
+        force = c[F.CONTACT_FORCE].reshape(n, 4, 3)[1:]
+        out["contacts_unexpected"], out["contacts_total"] = M.contact_phases(force, vel)
+    if "pitch_range" in computable:
+        pitch = [rpy_from_mat(mat_from_quat(q))[1] for q in c[F.BASE_POSE][:, 3:]]
+        out["pitch_range"] = M.pitch_range(np.array(pitch))
+    return out
+
+
+def pool(records: list[dict]) -> dict[str, float]:
+    """Metrics over a group of episodes: frame-pooled errors, phase-pooled r_c."""
+    out = {"episodes": len(records), "frames": sum(r["frames"] for r in records)}
+    out["success"] = M.success_rate(r["fell"] for r in records)
+    for m in FRAME_METRICS:
+        have = [r for r in records if f"sum_{m}" in r]
+        out[m] = sum(r[f"sum_{m}"] for r in have) / sum(r["frames"] for r in have) if have else float("nan")
+    have = [r for r in records if "contacts_total" in r]
+    total = sum(r["contacts_total"] for r in have)
+    out["r_c"] = 100.0 * sum(r["contacts_unexpected"] for r in have) / total if total else float("nan")
+    have = [r["pitch_range"] for r in records if "pitch_range" in r]
+    out["pitch_range"] = float(np.mean(have)) if have else float("nan")
+    return out
+
+
+def tables(records: list[dict]) -> dict:
+    """{driver: {"all": pooled, "cells": {terrain: {level: pooled}}, "l_ter": {terrain: l}}}."""
+    by = defaultdict(lambda: defaultdict(lambda: defaultdict(list)))
+    for r in records:
+        by[r["driver"]][r["terrain"]][r["level"]].append(r)
+    out = {}
+    for driver, terrains in by.items():
+        cells = {t: {lv: pool(rs) for lv, rs in sorted(levels.items())} for t, levels in terrains.items()}
+        l_ter = {t: M.terrain_level({lv: (m["success"], m["E_v"]) for lv, m in c.items()}) for t, c in cells.items()}
+        every = [r for r in records if r["driver"] == driver]
+        out[driver] = {"all": pool(every), "cells": cells, "l_ter": l_ter}
+    return out
+
+
+def _fmt(v) -> str:
+    return "n/a" if isinstance(v, float) and np.isnan(v) else (f"{v:.3f}" if isinstance(v, float) else str(v))
+
+
+def markdown(result: dict, problems: list[str], sources: list[str]) -> str:
+    lines = ["# tawbc-report", "", "Datasets: " + ", ".join(f"`{s}`" for s in sources), ""]
+    if problems:
+        lines += ["Problems:", *[f"- {p}" for p in problems], ""]
+    types = [t for t in TERRAIN_TYPES if any(t in d["l_ter"] for d in result.values())]
+    lines += ["## Summary per policy (Table II layout: tracking, contacts, posture, traversal)", ""]
+    head = "| policy | episodes | success | E_v (m/s) | E_yaw (rad/s) | E_eep (m) | E_eeo (rad) | r_c (%) | pitch range (rad) | "
+    lines += [head + " | ".join(f"l_ter {t}" for t in types) + " |"]
+    lines += ["|" + " --- |" * (9 + len(types))]
+    for driver, d in sorted(result.items()):
+        a = d["all"]
+        lines.append(f"| {driver} | {a['episodes']} | " + " | ".join(_fmt(a[k]) for k in COLUMNS) + " | "
+                     + " | ".join(str(d["l_ter"].get(t, "")) for t in types) + " |")  # fmt: skip
+    lines += ["", "## Per terrain type and level", ""]
+    lines += ["| policy | terrain | level | episodes | " + " | ".join(COLUMNS) + " |", "|" + " --- |" * (4 + len(COLUMNS))]
+    for driver, d in sorted(result.items()):
+        for t, levels in d["cells"].items():
+            for lv, m in levels.items():
+                lines.append(f"| {driver} | {t} | {lv} | {m['episodes']} | " + " | ".join(_fmt(m[k]) for k in COLUMNS) + " |")
+    lines += ["", "V_w^s and V_w^w come from reach tests (`tawbc-eval --workspace`), which these datasets do not hold.", ""]
+    return "\n".join(lines)
+
+
+def write_csv(result: dict, out: Path) -> None:
+    with open(out / "table.csv", "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["policy", "episodes", *COLUMNS, *(f"l_ter_{t}" for t in TERRAIN_TYPES)])
+        for driver, d in sorted(result.items()):
+            w.writerow(
+                [driver, d["all"]["episodes"], *(d["all"][k] for k in COLUMNS), *(d["l_ter"].get(t, "") for t in TERRAIN_TYPES)]
+            )
+    with open(out / "cells.csv", "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["policy", "terrain", "level", "episodes", "frames", *COLUMNS])
+        for driver, d in sorted(result.items()):
+            for t, levels in d["cells"].items():
+                for lv, m in levels.items():
+                    w.writerow([driver, t, lv, m["episodes"], m["frames"], *(m[k] for k in COLUMNS)])
+
+
+def plots(result: dict, out: Path) -> list[Path]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    paths = []
+    types = [t for t in TERRAIN_TYPES if any(t in d["cells"] for d in result.values())]
+    fig, axes = plt.subplots(1, max(len(types), 1), figsize=(3.2 * max(len(types), 1), 3), squeeze=False)
+    for ax, t in zip(axes[0], types, strict=False):
+        for driver, d in sorted(result.items()):
+            if t in d["cells"]:
+                levels = sorted(d["cells"][t])
+                ax.plot(levels, [d["cells"][t][lv]["success"] for lv in levels], marker="o", label=driver)
+        ax.set_title(t)
+        ax.set_xlabel("level")
+        ax.set_ylim(-0.05, 1.05)
+    axes[0][0].set_ylabel("success")
+    axes[0][0].legend(fontsize=7)
+    fig.tight_layout()
+    paths.append(out / "success_vs_level.png")
+    fig.savefig(paths[-1], dpi=90)
+    plt.close(fig)
+
+    fig, ax = plt.subplots(1, 4, figsize=(13, 3))
+    for i, m in enumerate(FRAME_METRICS):
+        for driver, d in sorted(result.items()):
+            vals = [c[m] for levels in d["cells"].values() for c in levels.values() if not np.isnan(c[m])]
+            ax[i].hist(vals, bins=15, alpha=0.5, label=driver)
+        ax[i].set_title(f"{m} per cell")
+    ax[0].legend(fontsize=7)
+    fig.tight_layout()
+    paths.append(out / "tracking_errors.png")
+    fig.savefig(paths[-1], dpi=90)
+    plt.close(fig)
+    return paths
+
+
+def pitch_plot(paths: list[str | Path], out: Path) -> Path:
+    """Base pitch over time of the first episode of each policy."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from tawbc_data.dataset import Dataset
+
+    fig, ax = plt.subplots(figsize=(7, 3))
+    seen = set()
+    for root in [r for p in paths for r in find_datasets(p)]:
+        ds = Dataset(root)
+        if F.BASE_POSE not in ds.features:
+            continue
+        base = ds.read([F.BASE_POSE])[F.BASE_POSE]
+        for e, meta in enumerate(ds.meta.get("episodes", [])[: ds.total_episodes]):
+            if meta.get("driver") in seen:
+                continue
+            seen.add(meta.get("driver"))
+            s, n = int(ds.episodes["dataset_from_index"][e]), int(ds.episodes["length"][e])
+            pitch = [rpy_from_mat(mat_from_quat(q.astype(np.float64)))[1] for q in base[s : s + n, 3:]]
+            ax.plot(np.arange(n) / F.FPS, pitch, label=f"{meta.get('driver')} ({meta.get('terrain')} {meta.get('level')})")
+    ax.set_xlabel("s")
+    ax.set_ylabel("base pitch (rad)")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    path = out / "base_pitch.png"
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    return path
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(prog="tawbc-report", description=__doc__.split("\n\n")[0])
+    p.add_argument("datasets", nargs="+", help="datasets, or folders of datasets")
+    p.add_argument("--out", required=True, help="output folder, e.g. reports/NAME")
+    args = p.parse_args(argv)
+    try:
+        records, problems = episode_records(args.datasets)
+    except DatasetError as err:
+        print(f"tawbc-report: error: {err}", file=sys.stderr)
+        return 1
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    result = tables(records)
+    (out / "report.md").write_text(markdown(result, problems, args.datasets))
+    write_csv(result, out)
+    plots(result, out)
+    pitch_plot(args.datasets, out)
+    for problem in problems:
+        print(f"tawbc-report: warning: {problem}", file=sys.stderr)
+    print(f"tawbc-report: {len(records)} episodes of {len(result)} policies; wrote {out / 'report.md'}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
