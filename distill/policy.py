@@ -69,6 +69,10 @@ class StudentPolicy:
 
     def __init__(self, student: Student, name: str = "student"):
         self.student, self.name = student, name
+        # Batch-1 inference gains nothing from intra-op threads, and two collection workers
+        # with two spinning OpenMP threads each on two cores ran 10x slower (measured).
+        # Training (distill.train.fit) sets its own thread count again.
+        torch.set_num_threads(1)
         self.reset()
 
     @classmethod
