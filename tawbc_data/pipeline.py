@@ -27,13 +27,13 @@ from tawbc_data.dataset import DatasetError
 
 @dataclass(frozen=True)
 class Scale:
-    wbc_episodes: int = 12
-    loco_episodes: int = 24
-    episode_s: float = 10.0
-    epochs: int = 20
+    wbc_episodes: int = 24
+    loco_episodes: int = 48
+    episode_s: float = 20.0
+    epochs: int = 30
     dagger_rounds: int = 1
-    dagger_episodes: int = 8
-    round_epochs: int = 8
+    dagger_episodes: int = 12
+    round_epochs: int = 10
     eval_episodes: int = 2  # per terrain type and level
     eval_levels: str = "0-4"
     eval_s: float = 10.0
