@@ -36,6 +36,9 @@ bench: $(STAMP)
 	$(PY) benchmarks/experts.py
 	$(PY) benchmarks/dataset_io.py
 	$(PY) benchmarks/collect_workers.py
+	$(PY) benchmarks/inference.py
+	$(PY) benchmarks/distill_train.py
+	$(PY) benchmarks/viz_replay.py
 
 lint: $(STAMP)
 	$(VENV)/bin/ruff check .
