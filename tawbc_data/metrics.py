@@ -78,7 +78,7 @@ def tracking_errors(
 
 def geodesic_angles(q1: np.ndarray, q2: np.ndarray) -> np.ndarray:
     """Rotation angles between unit quaternions (..., 4) (w, x, y, z), in [0, pi]."""
-    dot = np.abs(np.sum(np.asarray(q1) * np.asarray(q2), axis=-1))
+    dot = np.abs(np.sum(np.asarray(q1, dtype=np.float64) * np.asarray(q2, dtype=np.float64), axis=-1))
     return 2.0 * np.arccos(np.clip(dot, 0.0, 1.0))
 
 

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import json
 import sys
 from collections import defaultdict
 from pathlib import Path
@@ -28,7 +29,8 @@ import numpy as np
 from tawbc_data import metrics as M
 from tawbc_data.dataset import DatasetError, find_datasets
 from tawbc_data.dataset import features as F
-from tawbc_data.sim.rotations import mat_from_quat, rpy_from_mat
+from tawbc_data.dataset.mcap_log import base_pitch
+from tawbc_data.sim import robot as R
 from tawbc_data.sim.terrain import TERRAIN_TYPES
 
 METRIC_FEATURES = {
@@ -91,9 +93,43 @@ def _episode_sums(c: dict[str, np.ndarray], computable: list[str]) -> dict:
         force = c[F.CONTACT_FORCE].reshape(n, 4, 3)[1:]
         out["contacts_unexpected"], out["contacts_total"] = M.contact_phases(force, vel)
     if "pitch_range" in computable:
-        pitch = [rpy_from_mat(mat_from_quat(q))[1] for q in c[F.BASE_POSE][:, 3:]]
-        out["pitch_range"] = M.pitch_range(np.array(pitch))
+        out["pitch_range"] = M.pitch_range(base_pitch(c[F.BASE_POSE][:, 3:]))
     return out
+
+
+def mcap_records(paths: list[str | Path]) -> tuple[list[dict], list[str]]:
+    """The same records from MCAP logs (tawbc-collect --mcap): the /metrics channel holds the
+    per-frame errors, pitch, foot positions and forces, the metadata record the episode."""
+    from mcap.reader import make_reader
+
+    from tawbc_data.dataset.mcap_log import EPISODE_METADATA
+
+    files = sorted(f for p in paths for f in ([Path(p)] if Path(p).is_file() else Path(p).rglob("*.mcap")))
+    if not files:
+        raise DatasetError(f"{', '.join(map(str, paths))}: holds no MCAP log (*.mcap)")
+    records = []
+    for path in files:
+        try:
+            with open(path, "rb") as f:
+                reader = make_reader(f)
+                meta = next((json.loads(m.metadata["json"]) for m in reader.iter_metadata() if m.name == EPISODE_METADATA), None)
+                rows = [json.loads(msg.data) for _, _, msg in reader.iter_messages(topics=["/metrics"])]
+        except Exception as err:  # the mcap reader raises its own error types on a damaged file
+            raise DatasetError(f"{path}: not a readable MCAP log ({err})") from None
+        if meta is None or not rows:
+            raise DatasetError(f"{path}: lacks the {EPISODE_METADATA} metadata or the /metrics channel")
+        n = len(rows)
+        table = {key: np.array([r[key] for r in rows], dtype=np.float64) for key in rows[0]}
+        col = table.__getitem__
+        feet = np.stack([np.stack([col(f"foot_{leg}_{a}") for a in "xyz"], -1) for leg in R.LEGS], 1)
+        force = np.stack([np.stack([col(f"force_{leg}_{a}") for a in "xyz"], -1) for leg in R.LEGS], 1)
+        rec = {"dataset": str(path), "episode": meta["episode_index"], "frames": n, "driver": meta.get("driver", "unknown")}
+        rec.update(terrain=meta.get("terrain", "unknown"), level=meta.get("level", -1), fell=bool(meta.get("fell", False)))
+        rec.update({f"sum_{m}": float(col(m).sum()) for m in FRAME_METRICS})
+        rec["contacts_unexpected"], rec["contacts_total"] = M.contact_phases(force[1:], np.diff(feet, axis=0) * F.FPS)
+        rec["pitch_range"] = M.pitch_range(col("pitch"))
+        records.append(rec)
+    return records, []
 
 
 def pool(records: list[dict]) -> dict[str, float]:
@@ -228,7 +264,7 @@ def pitch_plot(paths: list[str | Path], out: Path) -> Path:
                 continue
             seen.add(meta.get("driver"))
             s, n = int(ds.episodes["dataset_from_index"][e]), int(ds.episodes["length"][e])
-            pitch = [rpy_from_mat(mat_from_quat(q.astype(np.float64)))[1] for q in base[s : s + n, 3:]]
+            pitch = base_pitch(base[s : s + n, 3:])
             ax.plot(np.arange(n) / F.FPS, pitch, label=f"{meta.get('driver')} ({meta.get('terrain')} {meta.get('level')})")
     ax.set_xlabel("s")
     ax.set_ylabel("base pitch (rad)")
@@ -244,9 +280,12 @@ def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="tawbc-report", description=__doc__.split("\n\n")[0])
     p.add_argument("datasets", nargs="+", help="datasets, or folders of datasets")
     p.add_argument("--out", required=True, help="output folder, e.g. reports/NAME")
+    p.add_argument(
+        "--mcap", action="store_true", help="read MCAP logs (tawbc-collect --mcap) under the paths instead of datasets"
+    )
     args = p.parse_args(argv)
     try:
-        records, problems = episode_records(args.datasets)
+        records, problems = (mcap_records if args.mcap else episode_records)(args.datasets)
     except DatasetError as err:
         print(f"tawbc-report: error: {err}", file=sys.stderr)
         return 1
@@ -256,7 +295,8 @@ def main(argv: list[str] | None = None) -> int:
     (out / "report.md").write_text(markdown(result, problems, args.datasets))
     write_csv(result, out)
     plots(result, out)
-    pitch_plot(args.datasets, out)
+    if not args.mcap:
+        pitch_plot(args.datasets, out)
     for problem in problems:
         print(f"tawbc-report: warning: {problem}", file=sys.stderr)
     print(f"tawbc-report: {len(records)} episodes of {len(result)} policies; wrote {out / 'report.md'}")

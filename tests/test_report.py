@@ -66,3 +66,25 @@ def test_pool_weights_frames_not_episodes():
     assert p["E_v"] == pytest.approx(10.0 / 40)
     assert p["success"] == pytest.approx(0.5)
     assert np.isnan(p["r_c"])
+
+
+def test_mcap_logs_give_the_same_numbers_as_the_dataset(tmp_path):
+    from tawbc_data.collect import CollectConfig, collect
+    from tawbc_data.report import episode_records, mcap_records
+
+    root = tmp_path / "ds"
+    collect(
+        CollectConfig(driver="loco", terrain="mix", levels=(0, 3), seed=5, episode_length_s=2.0),
+        root,
+        2,
+        mcap=True,
+        progress=False,
+    )
+    from_dataset = tables(episode_records([root])[0])
+    from_mcap = tables(mcap_records([root / "mcap"])[0])
+    assert from_dataset.keys() == from_mcap.keys() == {"loco"}
+    for key in ("success", "E_v", "E_yaw", "E_eep", "E_eeo", "r_c", "pitch_range", "frames", "episodes"):
+        assert from_mcap["loco"]["all"][key] == pytest.approx(from_dataset["loco"]["all"][key], rel=1e-9, abs=1e-12), key
+    assert from_mcap["loco"]["l_ter"] == from_dataset["loco"]["l_ter"]
+    assert main([str(root / "mcap"), "--mcap", "--out", str(tmp_path / "rep")]) == 0
+    assert main([str(tmp_path / "rep"), "--mcap", "--out", str(tmp_path / "rep2")]) == 1

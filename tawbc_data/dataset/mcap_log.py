@@ -29,7 +29,7 @@ from tawbc_data import metrics
 from tawbc_data.dataset import features as F
 from tawbc_data.sim import robot as R
 from tawbc_data.sim.replay import RobotShapes, course_from_meta
-from tawbc_data.sim.rotations import quat_xyzw, yaw_from_quat
+from tawbc_data.sim.rotations import mat_from_quat, quat_xyzw, rpy_from_mat, yaw_from_quat
 from tawbc_data.sim.sensing import extero_points
 
 MCAP_DIR = "mcap"
@@ -39,11 +39,22 @@ METRICS_SCHEMA_NAME = "tawbc.Metrics"
 METRICS_SCHEMA = {
     "type": "object",
     "properties": {
-        **{k: {"type": "number"} for k in ("E_v", "E_yaw", "E_eep", "E_eeo", "gate", "reward")},
+        **{k: {"type": "number"} for k in ("E_v", "E_yaw", "E_eep", "E_eeo", "gate", "reward", "pitch")},
         **{f"force_{leg}": {"type": "number"} for leg in R.LEGS},
         **{f"contact_{leg}": {"type": "boolean"} for leg in R.LEGS},
+        # the vectors tawbc-report needs for r_c (contact phases from forces and foot motion)
+        **{f"{kind}_{leg}_{a}": {"type": "number"} for kind in ("force", "foot") for leg in R.LEGS for a in "xyz"},
     },
 }
+
+
+EPISODE_METADATA = "tawbc.episode"  # MCAP metadata record: which policy drove where, and whether it fell
+EPISODE_KEYS = ("driver", "terrain", "level", "fell", "seed")
+
+
+def base_pitch(quat_wxyz: np.ndarray) -> np.ndarray:
+    """Base pitch (rad) of (T, 4) wxyz quaternions, as the metrics read it."""
+    return np.array([rpy_from_mat(mat_from_quat(q))[1] for q in np.asarray(quat_wxyz, dtype=np.float64)])
 
 
 def mcap_path(dataset_root: Path, episode_index: int) -> Path:
@@ -64,6 +75,8 @@ def write_episode_mcap(
     ctx = foxglove.Context()
     writer = foxglove.open_mcap(tmp, context=ctx)
     try:
+        summary = {k: episode_meta.get(k) for k in EPISODE_KEYS}
+        writer.write_metadata(EPISODE_METADATA, {"json": json.dumps({"episode_index": episode_index, **summary})})
         _log_episode(ctx, columns, episode_meta, foot_centric)
         writer.close()
         os.replace(tmp, path)
@@ -97,14 +110,16 @@ def _log_episode(ctx, c: dict[str, np.ndarray], episode_meta: dict, foot_centric
     course = course_from_meta(episode_meta)
     shapes = RobotShapes.for_episode(episode_meta)
     geom_pos, geom_quat = shapes.poses(c[F.QPOS])
-    base, ee, goal = c[F.BASE_POSE], c[F.EE_POSE], c[F.EE_GOAL_WORLD]
+    base, ee, goal = (c[k].astype(np.float64) for k in (F.BASE_POSE, F.EE_POSE, F.EE_GOAL_WORLD))
     yaw = yaw_from_quat(base[:, 3:])
     feet = c[F.FOOT_POS].reshape(n, 4, 3)
     points = extero_points(c[F.OBS_EXTERO], feet, base[:, :3], yaw, foot_centric).astype(np.float32)
     errors = metrics.tracking_errors(
         base[:, 3:], c[F.BASE_VEL][:, :3], c[F.BASE_VEL][:, 3:], c[F.BASE_COMMAND], ee[:, :3], ee[:, 3:], goal[:, :3], goal[:, 3:]
     )
-    forces = np.linalg.norm(c[F.CONTACT_FORCE].reshape(n, 4, 3), axis=2)
+    force_vec = c[F.CONTACT_FORCE].reshape(n, 4, 3)
+    forces = np.linalg.norm(force_vec, axis=2)
+    pitch = base_pitch(base[:, 3:])
 
     scene_terrain = ch.SceneUpdateChannel("/scene/terrain", context=ctx)
     scene_robot = ch.SceneUpdateChannel("/scene/robot", context=ctx)
@@ -281,6 +296,9 @@ def _log_episode(ctx, c: dict[str, np.ndarray], episode_meta: dict, foot_centric
                 "reward": float(c[F.REWARD][t]),
                 **{f"force_{leg}": float(forces[t, i]) for i, leg in enumerate(R.LEGS)},
                 **{f"contact_{leg}": bool(c[F.CONTACT][t, i]) for i, leg in enumerate(R.LEGS)},
+                "pitch": float(pitch[t]),
+                **{f"force_{leg}_{a}": float(force_vec[t, i, j]) for i, leg in enumerate(R.LEGS) for j, a in enumerate("xyz")},
+                **{f"foot_{leg}_{a}": float(feet[t, i, j]) for i, leg in enumerate(R.LEGS) for j, a in enumerate("xyz")},
             },
             log_time=lt,
         )
