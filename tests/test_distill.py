@@ -169,6 +169,9 @@ def test_offline_then_dagger_run_resumes_and_is_a_policy_everywhere(small_datase
     ).read_bytes()
     dagger = load(out / "dagger")
     assert [m["round"] for m in dagger.episode_meta] == [1, 2]
+    from viz.cli import main as viz_main
+
+    assert viz_main([str(out / "dagger"), "--episode", "1", "--out", str(tmp_path / "dagger.rrd")]) == 0  # DAgger data replays
     assert (out / "curves.csv").exists() and (out / "curves.png").exists() and (out / "student.onnx").exists()
     # the run directory is a policy for tawbc-eval and tawbc-collect
     assert eval_main(["--policy", str(out), "--terrain", "flat", "--levels", "0", "--episodes", "1", "--targets-per-episode", "1",
