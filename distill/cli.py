@@ -11,13 +11,13 @@ finished round. At the end the policy is exported to ONNX (<out>/student.onnx).
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
 
 from distill.networks import TERRAIN_ENCODERS, Student, StudentConfig
 from distill.train import Run, TrainConfig, evaluate_student, fit, log
 from tawbc_data.dataset import DatasetError
+from tawbc_data.dataset.meta import atomic_write_json
 from tawbc_data.sim.terrain import TERRAIN_TYPES
 
 DAGGER_DIR = "dagger"
@@ -172,7 +172,8 @@ def _collect_round(args, run: Run, r: int, beta: float, dagger: Path) -> None:
 
     have = 0
     if (dagger / "meta" / "info.json").exists():
-        have = sum(1 for e in Dataset(dagger).meta.get("episodes", [])[: Dataset(dagger).total_episodes] if e.get("round") == r)
+        ds = Dataset(dagger)
+        have = sum(1 for e in ds.meta.get("episodes", [])[: ds.total_episodes] if e.get("round") == r)
     todo = args.episodes_per_round - have
     if todo <= 0:
         return
@@ -214,7 +215,7 @@ def export_onnx(student: Student, path: Path) -> None:
         dynamo=False,
     )
     tmp.replace(path)
-    (path.with_suffix(".json")).write_text(json.dumps({"inputs": ["proprio", "extero", "history"], "history": h}, indent=2))
+    atomic_write_json(path.with_suffix(".json"), {"inputs": ["proprio", "extero", "history"], "history": h})
 
 
 if __name__ == "__main__":

@@ -93,7 +93,8 @@ def _episode_sums(c: dict[str, np.ndarray], computable: list[str]) -> dict:
         force = c[F.CONTACT_FORCE].reshape(n, 4, 3)[1:]
         out["contacts_unexpected"], out["contacts_total"] = M.contact_phases(force, vel)
     if "pitch_range" in computable:
-        out["pitch_range"] = M.pitch_range(base_pitch(c[F.BASE_POSE][:, 3:]))
+        out["pitch"] = base_pitch(c[F.BASE_POSE][:, 3:])  # kept for the pitch plot
+        out["pitch_range"] = M.pitch_range(out["pitch"])
     return out
 
 
@@ -127,7 +128,8 @@ def mcap_records(paths: list[str | Path]) -> tuple[list[dict], list[str]]:
         rec.update(terrain=meta.get("terrain", "unknown"), level=meta.get("level", -1), fell=bool(meta.get("fell", False)))
         rec.update({f"sum_{m}": float(col(m).sum()) for m in FRAME_METRICS})
         rec["contacts_unexpected"], rec["contacts_total"] = M.contact_phases(force[1:], np.diff(feet, axis=0) * F.FPS)
-        rec["pitch_range"] = M.pitch_range(col("pitch"))
+        rec["pitch"] = col("pitch")
+        rec["pitch_range"] = M.pitch_range(rec["pitch"])
         records.append(rec)
     return records, []
 
@@ -243,29 +245,20 @@ def plots(result: dict, out: Path) -> list[Path]:
     return paths
 
 
-def pitch_plot(paths: list[str | Path], out: Path) -> Path:
+def pitch_plot(records: list[dict], out: Path) -> Path:
     """Base pitch over time of the first episode of each policy."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from tawbc_data.dataset import Dataset
-
     fig, ax = plt.subplots(figsize=(7, 3))
     seen = set()
-    for root in [r for p in paths for r in find_datasets(p)]:
-        ds = Dataset(root)
-        if F.BASE_POSE not in ds.features:
+    for r in records:
+        if "pitch" not in r or r["driver"] in seen:
             continue
-        base = ds.read([F.BASE_POSE])[F.BASE_POSE]
-        for e, meta in enumerate(ds.meta.get("episodes", [])[: ds.total_episodes]):
-            if meta.get("driver") in seen:
-                continue
-            seen.add(meta.get("driver"))
-            s, n = int(ds.episodes["dataset_from_index"][e]), int(ds.episodes["length"][e])
-            pitch = base_pitch(base[s : s + n, 3:])
-            ax.plot(np.arange(n) / F.FPS, pitch, label=f"{meta.get('driver')} ({meta.get('terrain')} {meta.get('level')})")
+        seen.add(r["driver"])
+        ax.plot(np.arange(len(r["pitch"])) / F.FPS, r["pitch"], label=f"{r['driver']} ({r['terrain']} {r['level']})")
     ax.set_xlabel("s")
     ax.set_ylabel("base pitch (rad)")
     ax.legend(fontsize=7)
@@ -295,8 +288,7 @@ def main(argv: list[str] | None = None) -> int:
     (out / "report.md").write_text(markdown(result, problems, args.datasets))
     write_csv(result, out)
     plots(result, out)
-    if not args.mcap:
-        pitch_plot(args.datasets, out)
+    pitch_plot(records, out)
     for problem in problems:
         print(f"tawbc-report: warning: {problem}", file=sys.stderr)
     print(f"tawbc-report: {len(records)} episodes of {len(result)} policies; wrote {out / 'report.md'}")

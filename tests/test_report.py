@@ -87,4 +87,5 @@ def test_mcap_logs_give_the_same_numbers_as_the_dataset(tmp_path):
         assert from_mcap["loco"]["all"][key] == pytest.approx(from_dataset["loco"]["all"][key], rel=1e-9, abs=1e-12), key
     assert from_mcap["loco"]["l_ter"] == from_dataset["loco"]["l_ter"]
     assert main([str(root / "mcap"), "--mcap", "--out", str(tmp_path / "rep")]) == 0
+    assert (tmp_path / "rep" / "base_pitch.png").exists()
     assert main([str(tmp_path / "rep"), "--mcap", "--out", str(tmp_path / "rep2")]) == 1
