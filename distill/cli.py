@@ -123,7 +123,7 @@ def run_distill(args, student_cfg: StudentConfig, train_cfg: TrainConfig, eval_l
         return bar, on_epoch
 
     sources = list(datasets)
-    data = DistillData.from_paths(sources, student_cfg.history)
+    data = DistillData.from_paths(sources, student_cfg.history, student_cfg.exteroception)
     train_idx, val_idx = data.episode_split(train_cfg.val_fraction, train_cfg.seed)
     log(
         f"offline data: {len(data)} frames ({len(train_idx)} train, {len(val_idx)} validation) "
@@ -143,7 +143,7 @@ def run_distill(args, student_cfg: StudentConfig, train_cfg: TrainConfig, eval_l
             continue
         beta = args.beta * args.beta_decay ** (r - 1)
         _collect_round(args, run, r, beta, dagger)
-        data = DistillData.from_paths([*sources, dagger], student_cfg.history)
+        data = DistillData.from_paths([*sources, dagger], student_cfg.history, student_cfg.exteroception)
         train_idx, val_idx = data.episode_split(train_cfg.val_fraction, train_cfg.seed)
         student = load_student(run.round_dir(r - 1)).train()  # warm start, normalisation kept from round 0
         bar, on_epoch = progress(r, train_cfg.round_epochs)

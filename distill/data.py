@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from tawbc_data.dataset import Frames, load
+from tawbc_data.dataset import DatasetError, Frames, load
 from tawbc_data.dataset import features as F
 
 FALL_MARGIN_S = 0.5
@@ -59,8 +59,18 @@ class DistillData:
         self.weight = torch.from_numpy(fall_mask(frames).astype(np.float32))
 
     @classmethod
-    def from_paths(cls, paths: list[str | Path], history: int) -> DistillData:
-        return cls(load(paths, COLUMNS), history)
+    def from_paths(cls, paths: list[str | Path], history: int, exteroception: str = "rings") -> DistillData:
+        """Every frame under ``paths``; each episode's exteroception must be the student's
+        (the foot rings and the base grid have the same width, so nothing else would tell)."""
+        frames = load(paths, COLUMNS)
+        for e in frames.episode_meta:
+            if e.get("exteroception", "rings") != exteroception:
+                raise DatasetError(
+                    f"{Path(e['dataset']) / 'meta/tawbc.json'}: episodes were collected with exteroception "
+                    f"{e.get('exteroception')!r}, this student reads {exteroception!r}; collect with "
+                    f"tawbc-collect --exteroception {exteroception}"
+                )
+        return cls(frames, history)
 
     def __len__(self) -> int:
         return len(self.proprio)

@@ -57,6 +57,11 @@ class StudentConfig:
             raise ValueError(f"conv_kernel {self.conv_kernel} is invalid; allowed: an odd integer >= 1")
 
     @property
+    def exteroception(self) -> str:
+        """The env's exteroception this student reads: the base grid for ablation b, else the foot rings."""
+        return "grid" if self.terrain == "grid" else "rings"
+
+    @property
     def terrain_dim(self) -> int:
         return 0 if self.terrain == "none" else 4 * self.foot_latent_dim
 

@@ -38,17 +38,22 @@ def save_student(student: Student, path: Path) -> None:
     tmp.replace(path)
 
 
-def load_student(run_dir: str | Path, weights: str | Path | None = None) -> Student:
-    """The student of a run (its best round, or ``weights``), in eval mode."""
+def load_config(run_dir: str | Path) -> StudentConfig:
+    """The student config of a run (``run.json``)."""
     run_dir = Path(run_dir)
     try:
         run = json.loads((run_dir / RUN_FILE).read_text())
-        cfg = StudentConfig.from_json(run["student"])
+        return StudentConfig.from_json(run["student"])
     except FileNotFoundError:
         raise RunDirError(f"{run_dir / RUN_FILE}: missing; not a tawbc-distill run directory") from None
     except (json.JSONDecodeError, KeyError, TypeError, ValueError) as err:
         raise RunDirError(f"{run_dir / RUN_FILE}: invalid ({err})") from None
-    student = Student(cfg)
+
+
+def load_student(run_dir: str | Path, weights: str | Path | None = None) -> Student:
+    """The student of a run (its best round, or ``weights``), in eval mode."""
+    run_dir = Path(run_dir)
+    student = Student(load_config(run_dir))
     path = Path(weights) if weights else run_dir / MODEL_FILE
     try:
         state = load_file(str(path))

@@ -241,7 +241,9 @@ def evaluate_student(run_dir: Path, terrains: list[str], levels: list[int], epis
     logs = []
     for t in terrains:
         for level in levels:
-            env = B2Z1Env(EnvConfig(terrain=t, level=level, episode_length_s=seconds))
+            env = B2Z1Env(
+                EnvConfig(terrain=t, level=level, episode_length_s=seconds, exteroception=policy.student.cfg.exteroception)
+            )
             logs += [run_episode(env, policy, seed + 1000 * level + i) for i in range(episodes)]
     return {k: float(v) for k, v in cell_metrics(logs).items()}
 

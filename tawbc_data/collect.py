@@ -30,10 +30,12 @@ import numpy as np
 from tawbc_data.dataset import features as F
 from tawbc_data.dataset.episode import EpisodeBuffer
 from tawbc_data.dataset.meta import DatasetError
-from tawbc_data.experts import POLICY_NAMES, is_policy_spec, load_policy, make_policy
+from tawbc_data.experts import POLICY_NAMES, is_policy_spec, load_policy, make_policy, policy_exteroception
 from tawbc_data.experts.protocol import batch_obs
+from tawbc_data.sim.commands import GOAL_MODES
 from tawbc_data.sim.env import B2Z1Env, EnvConfig
 from tawbc_data.sim.mjcf import CONTROL_DT, mjcf_hash
+from tawbc_data.sim.observation import EXTERO_MODES
 from tawbc_data.sim.replay import course_meta
 from tawbc_data.sim.terrain import NUM_LEVELS, TERRAIN_TYPES
 
@@ -58,7 +60,8 @@ class CollectConfig:
     episode_length_s: float = 20.0
     action_noise: float = DEFAULT_NOISE_RAD  # rad, stationary std of the noise on the joint targets
     noise_tau: float = DEFAULT_NOISE_TAU  # s, its correlation time
-    exteroception: str = "rings"
+    exteroception: str | None = None  # None: what the driver reads (the foot rings; a grid student the grid)
+    goal_sampling: str | None = None  # None: the driver's (GOAL_SAMPLING); "base" for ablation d
     beta: float = 0.0  # DAgger: per step, the gated expert's mean replaces the driver's with this probability
 
     def __post_init__(self):
@@ -79,13 +82,22 @@ class CollectConfig:
             raise ValueError(f"action noise {self.action_noise} rad is out of range; allowed: 0 to 0.5")
         if not CONTROL_DT <= self.noise_tau <= 60.0:
             raise ValueError(f"noise correlation time {self.noise_tau} s is out of range; allowed: {CONTROL_DT} to 60")
-        self.env_config(TERRAIN_TYPES[0], 0)  # validates episode_length_s and exteroception
+        needed = policy_exteroception(self.driver)
+        if self.exteroception is None:
+            object.__setattr__(self, "exteroception", needed)
+        elif self.driver not in POLICY_NAMES and self.exteroception != needed:
+            raise ValueError(
+                f"exteroception {self.exteroception!r} does not match the student of {self.driver}, which reads {needed!r}"
+            )
+        if self.goal_sampling is None:
+            object.__setattr__(self, "goal_sampling", GOAL_SAMPLING.get(self.driver, STUDENT_GOAL_SAMPLING))
+        self.env_config(TERRAIN_TYPES[0], 0)  # validates episode_length_s, exteroception and goal_sampling
 
     def env_config(self, terrain: str, level: int) -> EnvConfig:
         return EnvConfig(
             terrain=terrain,
             level=level,
-            goal_sampling=GOAL_SAMPLING.get(self.driver, STUDENT_GOAL_SAMPLING),
+            goal_sampling=self.goal_sampling,
             episode_length_s=self.episode_length_s,
             exteroception=self.exteroception,
         )
@@ -353,6 +365,12 @@ def build_parser() -> argparse.ArgumentParser:
         help="exploration noise on the driver's joint targets: std in rad, correlation time in s "
         "(default %(default)s; 0 for none)",
     )
+    p.add_argument(
+        "--exteroception", choices=EXTERO_MODES, help="foot rings or the base-centric grid (ablation b); default: the driver's"
+    )
+    p.add_argument(
+        "--goal-sampling", choices=GOAL_MODES, help="EE goal sampler: fcp, base (ablation d) or arm_config; default: the driver's"
+    )
     p.add_argument("--workers", type=int, default=1, help="local processes simulating episodes (default 1)")
     p.add_argument(
         "--ray", nargs="?", const="", default=None, metavar="ADDRESS", help="run on Ray: a local cluster on loopback, or ADDRESS"
@@ -388,6 +406,8 @@ def config_from_args(args: argparse.Namespace) -> CollectConfig:
         episode_length_s=args.episode_seconds,
         action_noise=noise,
         noise_tau=tau,
+        exteroception=args.exteroception,
+        goal_sampling=args.goal_sampling,
     )
 
 

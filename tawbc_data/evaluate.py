@@ -30,7 +30,7 @@ from tawbc_data import metrics as M
 from tawbc_data.collect import episode_meta, observed_state
 from tawbc_data.dataset import features as F
 from tawbc_data.dataset.episode import EpisodeBuffer
-from tawbc_data.experts import POLICY_NAMES, is_policy_spec, load_policy
+from tawbc_data.experts import POLICY_NAMES, is_policy_spec, load_policy, policy_exteroception
 from tawbc_data.experts.protocol import batch_obs
 from tawbc_data.sim import robot as R
 from tawbc_data.sim.commands import EE_GOAL_INTERVAL, BaseCommand, sample_base_command, sampling_frame
@@ -161,7 +161,15 @@ def reach_test(
 ) -> dict[str, float]:
     """Reach tests on quasi-level ground, standing or walking; V_w from the reached targets
     (``target_fn``: FCP-sphere targets by default, or ``bottle_target``)."""
-    env = B2Z1Env(EnvConfig(terrain="flat", level=level, base_command_interval_s=3600.0, episode_length_s=3600.0))
+    env = B2Z1Env(
+        EnvConfig(
+            terrain="flat",
+            level=level,
+            base_command_interval_s=3600.0,
+            episode_length_s=3600.0,
+            exteroception=policy_exteroception(policy_name),
+        )
+    )
     policy = load_policy(policy_name, env.course)
     arm_geoms = _arm_geoms(env.model)
     rng = np.random.default_rng(seed)
@@ -287,10 +295,11 @@ def main(argv: list[str] | None = None) -> int:
         from viz.live import LiveStream
 
         live = LiveStream(args.rerun, f"eval-{Path(args.policy).name}")
+    extero = policy_exteroception(args.policy)
     for terrain in terrains:
         results["cells"][terrain] = {}
         for level in levels:
-            env = B2Z1Env(EnvConfig(terrain=terrain, level=level, episode_length_s=seconds))
+            env = B2Z1Env(EnvConfig(terrain=terrain, level=level, episode_length_s=seconds, exteroception=extero))
             policy = load_policy(args.policy, env.course)
             logs = []
             for i in range(args.episodes):

@@ -7,6 +7,7 @@ import json
 import numpy as np
 import pytest
 import torch
+from conftest import SMALL_RUN
 
 from distill.cli import export_onnx
 from distill.cli import main as distill_main
@@ -186,3 +187,31 @@ def test_batch_history_equals_the_dataset_history(small_dataset):
     want = load(small_dataset).history(F.OBS_STATE, 10)
     idx = torch.arange(len(data))
     np.testing.assert_array_equal(data.history(idx).numpy(), want)
+
+
+def test_a_grid_student_trains_on_grid_data_and_is_given_the_grid(small_dataset, tmp_path, capsys):
+    """Ablation (b): the foot rings and the base grid are both 200 wide, so only the metadata
+    keeps a grid student off ring data, and off ring observations when it drives."""
+    from tawbc_data.collect import CollectConfig, collect
+    from tawbc_data.experts import policy_exteroception
+
+    grid = tmp_path / "grid"
+    collect(CollectConfig(driver="wbc", exteroception="grid", **SMALL_RUN), grid, episodes=1, progress=False)
+    assert load(grid).episode_meta[0]["exteroception"] == "grid"
+    # ring data for a grid student, and grid data for a ring student: one error naming the dataset
+    assert distill_main(["--dataset", str(small_dataset), "--out", str(tmp_path / "a"), "--terrain-encoder", "grid"]) == 1
+    err = capsys.readouterr().err
+    assert str(small_dataset / "meta/tawbc.json") in err and "exteroception 'rings'" in err
+    assert distill_main(["--dataset", str(grid), "--out", str(tmp_path / "b"), "--epochs", "1"]) == 1
+    assert "exteroception 'grid'" in capsys.readouterr().err
+
+    run = tmp_path / "run"
+    args = ["--dataset", str(grid), "--out", str(run), "--terrain-encoder", "grid", "--epochs", "1", "--eval-episodes", "0"]
+    assert distill_main(args) == 0
+    assert policy_exteroception(str(run)) == "grid" and policy_exteroception("loco") == "rings"
+    config = CollectConfig(driver=str(run), **SMALL_RUN)
+    assert config.exteroception == "grid"  # the driver decides
+    with pytest.raises(ValueError, match="reads 'grid'"):
+        CollectConfig(driver=str(run), exteroception="rings", **SMALL_RUN)
+    collect(config, tmp_path / "driven", episodes=1, progress=False)
+    assert load(tmp_path / "driven").episode_meta[0]["exteroception"] == "grid"

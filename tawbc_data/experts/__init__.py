@@ -35,6 +35,17 @@ def is_policy_spec(spec: str) -> bool:
     return is_run_dir(spec)
 
 
+def policy_exteroception(spec: str) -> str:
+    """The exteroception mode (``EnvConfig.exteroception``) a policy must be given: the experts
+    read the terrain from the privileged state and take any; a student reads what it was
+    trained on (the base grid for ablation b)."""
+    if spec in POLICY_NAMES:
+        return "rings"
+    from distill.policy import load_config
+
+    return load_config(spec).exteroception
+
+
 def load_policy(spec: str, course: Course | None = None) -> Policy:
     """A registered policy by name, or the student of a run directory."""
     if spec in POLICY_NAMES:
@@ -46,4 +57,4 @@ def load_policy(spec: str, course: Course | None = None) -> Policy:
     return StudentPolicy.from_run_dir(spec)
 
 
-__all__ = ["DEFAULT_STD_RAD", "POLICY_NAMES", "Policy", "is_policy_spec", "load_policy", "make_policy"]
+__all__ = ["DEFAULT_STD_RAD", "POLICY_NAMES", "Policy", "is_policy_spec", "load_policy", "make_policy", "policy_exteroception"]
