@@ -17,6 +17,7 @@ Writes ``metrics.json`` and ``metrics.md`` into ``--out``.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import sys
 import time
@@ -27,9 +28,10 @@ import mujoco
 import numpy as np
 
 from tawbc_data import metrics as M
-from tawbc_data.collect import episode_meta, observed_state
+from tawbc_data.collect import episode_meta, observed_state, task_name
 from tawbc_data.dataset import features as F
-from tawbc_data.dataset.episode import EpisodeBuffer
+from tawbc_data.dataset import reach_tests
+from tawbc_data.dataset.episode import WRITER_COLUMNS, EpisodeBuffer
 from tawbc_data.experts import POLICY_NAMES, is_policy_spec, load_policy, policy_exteroception
 from tawbc_data.experts.protocol import batch_obs
 from tawbc_data.sim import robot as R
@@ -40,7 +42,9 @@ from tawbc_data.sim.rotations import geodesic_angle, mat_from_quat, rpy_from_mat
 from tawbc_data.sim.terrain import NUM_LEVELS, TERRAIN_TYPES
 
 REACH_MOVE_S, REACH_HOLD_S, REACH_CHECK_S = 1.5, 1.5, 0.5
-# what a live replay of an evaluation episode needs (tawbc-eval runs no labelling experts)
+REACH_MARGIN_S = 0.1
+REACH_BLOCK = 25  # targets between restarts of the robot
+# what a live replay or a log of an evaluation episode holds (tawbc-eval runs no labelling experts)
 _LIVE = (F.OBS_STATE, F.OBS_EXTERO, F.GATE, F.BASE_COMMAND, F.EE_GOAL_WORLD, F.EE_GOAL_FRAME, F.EE_POSE, F.FCP, F.BASE_POSE)
 _LIVE += (
     F.BASE_VEL,
@@ -54,7 +58,13 @@ _LIVE += (
     F.QVEL,
     F.REWARD,
 )
-LIVE_FEATURES = {k: v for k, v in F.features().items() if k in _LIVE}
+
+
+def log_features(exteroception: str = "rings") -> dict[str, F.Feature]:
+    return {k: v for k, v in F.features(exteroception).items() if k in _LIVE or k in WRITER_COLUMNS}
+
+
+LOG_DIR = "episodes"  # <out>/episodes: the evaluation episodes as a dataset (--log)
 
 
 @dataclass
@@ -88,12 +98,13 @@ class EpisodeLog:
         self.pitch.append(rpy_from_mat(mat_from_quat(info["base_quat"]))[1])
 
 
-def run_episode(env: B2Z1Env, policy, seed: int, live=None, index: int = 0) -> EpisodeLog:
-    """One evaluation episode; with ``live`` (a viz.live.LiveStream) its scene is streamed."""
+def run_episode(env: B2Z1Env, policy, seed: int, live=None, index: int = 0, writer=None, extra: dict | None = None) -> EpisodeLog:
+    """One evaluation episode; with ``live`` (a viz.live.LiveStream) its scene is streamed, with
+    ``writer`` (a DatasetWriter of ``log_features``) it is logged, ``extra`` joining its metadata."""
     obs, info = env.reset(seed=seed)
     policy.reset(1)
     log = EpisodeLog()
-    buf = EpisodeBuffer(LIVE_FEATURES, env.max_steps) if live is not None else None
+    buf = EpisodeBuffer(log_features(env.config.exteroception), env.max_steps) if live is not None or writer is not None else None
     while True:
         mean, _ = policy.act(batch_obs([obs]), [info])
         prev_feet = info["foot_pos"]
@@ -104,8 +115,13 @@ def run_episode(env: B2Z1Env, policy, seed: int, live=None, index: int = 0) -> E
             buf.add({**state, F.REWARD: reward})
         if terminated or truncated:
             log.fell = bool(info["fall"] or info["numerical_instability"])
-            if live is not None:
-                live.send(index, buf.columns(), episode_meta(env, seed, policy.name, log.fell))
+            if buf is not None:
+                meta = {**episode_meta(env, seed, policy.name, log.fell), **(extra or {})}
+                columns = buf.columns()
+                if writer is not None:
+                    writer.append_episode(columns, task_name(policy.name, env.config.terrain, env.config.level), meta)
+                if live is not None:
+                    live.send(index, columns, meta)
             return log
 
 
@@ -157,29 +173,41 @@ def bottle_target(env: B2Z1Env, rng: np.random.Generator) -> tuple[np.ndarray, n
 
 
 def reach_test(
-    policy_name: str, n_targets: int, seed: int, walking: bool, level: int = 0, target_fn=sphere_target
-) -> dict[str, float]:
-    """Reach tests on quasi-level ground, standing or walking; V_w from the reached targets
-    (``target_fn``: FCP-sphere targets by default, or ``bottle_target``)."""
-    env = B2Z1Env(
-        EnvConfig(
-            terrain="flat",
-            level=level,
-            base_command_interval_s=3600.0,
-            episode_length_s=3600.0,
-            exteroception=policy_exteroception(policy_name),
-        )
-    )
-    policy = load_policy(policy_name, env.course)
-    arm_geoms = _arm_geoms(env.model)
+    policy_name: str,
+    n_targets: int,
+    seed: int,
+    mode: str,
+    terrain: str = "flat",
+    level: int = 0,
+    suite: str = "simple",
+) -> list[dict]:
+    """Reach tests, standing or walking (``mode``), or the bottle grasps: one row per target
+    (``dataset.reach_tests``' schema). ``terrain`` is a type or ``mix`` (the types in turn,
+    25 targets each); the robot restarts every 25 targets and after a fall."""
+    walking = mode == "walking"
+    target_fn = bottle_target if mode == "bottle" else sphere_target
+    extero = policy_exteroception(policy_name)
+    types = list(TERRAIN_TYPES) if terrain == "mix" else [terrain]
     rng = np.random.default_rng(seed)
     steps_move, steps_hold = round(REACH_MOVE_S / CONTROL_DT), round(REACH_HOLD_S / CONTROL_DT)
     check_from = steps_move + steps_hold - round(REACH_CHECK_S / CONTROL_DT)
-    targets, reached = [], []
-    obs, info = env.reset(seed=seed)
-    policy.reset(1)
+    rows: list[dict] = []
+    env = policy = arm_geoms = info = None
     for i in range(n_targets):
-        if i % 25 == 0 or info.get("fall"):  # a fresh start now and then, and after a fall
+        if i % REACH_BLOCK == 0:  # a fresh robot (and, for a mix, the next terrain type)
+            block_terrain = types[(i // REACH_BLOCK) % len(types)]
+            config = EnvConfig(
+                terrain=block_terrain,
+                level=level,
+                base_command_interval_s=3600.0,
+                episode_length_s=3600.0,
+                exteroception=extero,
+            )
+            if env is None or env.config != config:
+                env = B2Z1Env(config)
+                policy = load_policy(policy_name, env.course)
+                arm_geoms = _arm_geoms(env.model)
+        if i % REACH_BLOCK == 0 or info.get("fall"):
             obs, info = env.reset(seed=seed + 1 + i)
             policy.reset(1)
         command = BaseCommand()
@@ -188,28 +216,29 @@ def reach_test(
         env.set_base_command(command)
         s_pos, s_rot = sampling_frame(env.g_pos, env.g_rot)
         goal_pos_w, goal_rot_w = target_fn(env, rng)
-        env.set_ee_goal(goal_pos_w, goal_rot_w, REACH_MOVE_S, REACH_HOLD_S)
+        # held past the test's last frame: the env draws its next goal when the hold ends, and that
+        # goal starts at the EE pose of that moment (an error of zero, which must not count as a hit)
+        env.set_ee_goal(goal_pos_w, goal_rot_w, REACH_MOVE_S, REACH_HOLD_S + REACH_MARGIN_S)
         target_s = s_rot.T @ (goal_pos_w - s_pos)
-        hit, touched = False, False
+        hit = touched = False
+        e_p = e_o = float("nan")
         for t in range(steps_move + steps_hold):
             mean, _ = policy.act(batch_obs([obs]), [info])
             obs, _, terminated, _, info = env.step(mean[0])
             d = env.data
             touched |= bool(np.isin(d.contact.geom[: d.ncon], arm_geoms).any())
+            e_p = float(np.linalg.norm(info["ee_pos"] - info["ee_goal_pos"]))
+            e_o = float(geodesic_angle(mat_from_quat(info["ee_quat"]), mat_from_quat(info["ee_goal_quat"])))
             if t >= check_from:
-                e_p = np.linalg.norm(info["ee_pos"] - info["ee_goal_pos"])
-                e_o = geodesic_angle(mat_from_quat(info["ee_quat"]), mat_from_quat(info["ee_goal_quat"]))
                 hit |= e_p <= M.REACH_POS_TOL and e_o <= M.REACH_ROT_TOL
             if terminated:
                 break
-        targets.append(target_s)
-        reached.append(hit and not touched and not info.get("fall"))
-    reached = np.array(reached)
-    return {
-        "volume": M.convex_hull_volume(np.array(targets)[reached]),
-        "reached": int(reached.sum()),
-        "targets": n_targets,
-    }
+        row = {"policy": policy.name, "suite": suite, "mode": mode, "terrain": block_terrain, "level": level, "seed": seed + i}
+        row.update({f"target_s_{a}": float(v) for a, v in zip("xyz", target_s, strict=True)})
+        row.update({f"target_w_{a}": float(v) for a, v in zip("xyz", goal_pos_w, strict=True)})
+        row.update(pos_error=e_p, rot_error=e_o, hit=bool(hit), arm_contact=touched, fell=bool(info.get("fall")))
+        rows.append(row)
+    return rows
 
 
 def _parse_levels(text: str) -> list[int]:
@@ -246,7 +275,7 @@ def _markdown(results: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
-def main(argv: list[str] | None = None) -> int:
+def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="tawbc-eval", description=__doc__.splitlines()[0])
     parser.add_argument("--policy", required=True, help=f"one of {', '.join(POLICY_NAMES)}, or a tawbc-distill run directory")
     parser.add_argument("--terrain", default="mix", help="a terrain type, or 'mix' for all six (default mix)")
@@ -256,8 +285,14 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--targets-per-episode", type=int, default=10, help="EE goals per episode (default 10, 3 s each)")
     parser.add_argument("--workspace", action="store_true", help="also run the reach tests for V_w^s and V_w^w")
     parser.add_argument("--targets", type=int, default=1000, help="reach-test targets (default 1000)")
+    parser.add_argument("--workspace-terrain", default="flat", help="terrain of the reach tests: a type or 'mix' (default flat)")
+    parser.add_argument("--workspace-level", type=int, default=0, help="terrain level of the reach tests (default 0)")
     parser.add_argument("--bottle", type=int, default=0, help="also try N standing grasps 0.10 m above the ground")
     parser.add_argument("--out", required=True, help="output folder for metrics.json and metrics.md")
+    parser.add_argument(
+        "--log", action="store_true", help="also log every episode as a dataset in <out>/episodes (for tawbc-report)"
+    )
+    parser.add_argument("--suite", help="name of this evaluation in the logs (default: simple on flat ground, complex otherwise)")
     parser.add_argument(
         "--rerun",
         nargs="?",
@@ -266,28 +301,56 @@ def main(argv: list[str] | None = None) -> int:
         metavar="TARGET",
         help="stream each episode to Rerun: a spawned viewer, a rerun+http:// URL, or a folder of .rrd files",
     )
-    args = parser.parse_args(argv)
+    return parser
+
+
+def _check_args(args) -> None:
+    if not is_policy_spec(args.policy):
+        allowed = f"{', '.join(POLICY_NAMES)}, or a tawbc-distill run directory"
+        raise ValueError(f"--policy {args.policy!r} is unknown; allowed: {allowed}")
+    for flag, value in (("--terrain", args.terrain), ("--workspace-terrain", args.workspace_terrain)):
+        if value != "mix" and value not in TERRAIN_TYPES:
+            raise ValueError(f"{flag} {value!r} is unknown; allowed: mix, {', '.join(TERRAIN_TYPES)}")
+    _parse_levels(args.levels)
+    if not 0 <= args.workspace_level < NUM_LEVELS:
+        raise ValueError(f"--workspace-level {args.workspace_level} is out of range; allowed: 0 to {NUM_LEVELS - 1}")
+    if args.bottle < 0:
+        raise ValueError(f"--bottle {args.bottle} is out of range; allowed: >= 0")
+    for name in ("episodes", "targets_per_episode", "targets"):
+        if getattr(args, name) < 1:
+            raise ValueError(f"--{name.replace('_', '-')} {getattr(args, name)} is out of range; allowed: >= 1")
+    log = Path(args.out) / LOG_DIR
+    if args.log and log.exists():
+        raise ValueError(f"{log}: an evaluation log is already there; choose another --out or remove it")
+
+
+def _log_writer(out: Path, args, extero: str):
+    from tawbc_data.collect import ROBOT_TYPE
+    from tawbc_data.dataset.writer import DatasetWriter
+
+    env_config = dataclasses.asdict(EnvConfig(exteroception=extero, episode_length_s=args.targets_per_episode * EE_GOAL_INTERVAL))
+    for per_episode in ("terrain", "level", "seed"):
+        env_config.pop(per_episode)
+    evaluate = {k: getattr(args, k) for k in ("policy", "terrain", "levels", "episodes", "seed", "targets_per_episode", "suite")}
+    meta = {"fps": F.FPS, "robot_type": ROBOT_TYPE, "env_config": env_config, "evaluate": evaluate}
+    return DatasetWriter(out / LOG_DIR, log_features(extero), meta)
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
     try:
-        if not is_policy_spec(args.policy):
-            allowed = f"{', '.join(POLICY_NAMES)}, or a tawbc-distill run directory"
-            raise ValueError(f"--policy {args.policy!r} is unknown; allowed: {allowed}")
-        terrains = list(TERRAIN_TYPES) if args.terrain == "mix" else [args.terrain]
-        if any(t not in TERRAIN_TYPES for t in terrains):
-            raise ValueError(f"--terrain {args.terrain!r} is unknown; allowed: mix, {', '.join(TERRAIN_TYPES)}")
-        levels = _parse_levels(args.levels)
-        if args.bottle < 0:
-            raise ValueError(f"--bottle {args.bottle} is out of range; allowed: >= 0")
-        for name in ("episodes", "targets_per_episode", "targets"):
-            if getattr(args, name) < 1:
-                raise ValueError(f"--{name.replace('_', '-')} {getattr(args, name)} is out of range; allowed: >= 1")
+        _check_args(args)
     except ValueError as err:
         print(f"tawbc-eval: error: {err}", file=sys.stderr)
         return 2
-
+    terrains = list(TERRAIN_TYPES) if args.terrain == "mix" else [args.terrain]
+    levels = _parse_levels(args.levels)
+    args.suite = args.suite or ("simple" if terrains == ["flat"] else "complex")
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     seconds = args.targets_per_episode * EE_GOAL_INTERVAL
-    results: dict = {"policy": args.policy, "seed": args.seed, "episodes": args.episodes, "cells": {}, "l_ter": {}}
+    results: dict = {"policy": args.policy, "seed": args.seed, "episodes": args.episodes, "suite": args.suite}
+    results.update(cells={}, l_ter={})
     start = time.perf_counter()
     n_cells, done, episodes_done = len(terrains) * len(levels), 0, 0
     live = None
@@ -296,34 +359,50 @@ def main(argv: list[str] | None = None) -> int:
 
         live = LiveStream(args.rerun, f"eval-{Path(args.policy).name}")
     extero = policy_exteroception(args.policy)
-    for terrain in terrains:
-        results["cells"][terrain] = {}
-        for level in levels:
-            env = B2Z1Env(EnvConfig(terrain=terrain, level=level, episode_length_s=seconds, exteroception=extero))
-            policy = load_policy(args.policy, env.course)
-            logs = []
-            for i in range(args.episodes):
-                logs.append(run_episode(env, policy, args.seed + 1000 * level + i, live, len(logs) + episodes_done))
-            episodes_done += len(logs)
-            m = cell_metrics(logs)
-            results["cells"][terrain][str(level)] = m
-            done += 1
-            print(
-                f"[{done}/{n_cells}] {terrain} level {level}: success {m['success']:.2f} E_v {m['E_v']:.3f} "
-                f"r_c {m['r_c']:.1f}% ({time.perf_counter() - start:.0f} s)",
-                flush=True,
-            )
-        per_level = {int(k): (v["success"], v["E_v"]) for k, v in results["cells"][terrain].items()}
-        results["l_ter"][terrain] = M.terrain_level(per_level)
+    writer = _log_writer(out, args, extero) if args.log else None
+    try:
+        for terrain in terrains:
+            results["cells"][terrain] = {}
+            for level in levels:
+                env = B2Z1Env(EnvConfig(terrain=terrain, level=level, episode_length_s=seconds, exteroception=extero))
+                policy = load_policy(args.policy, env.course)
+                logs = []
+                for i in range(args.episodes):
+                    seed = args.seed + 1000 * level + i
+                    logs.append(run_episode(env, policy, seed, live, episodes_done + i, writer, {"suite": args.suite}))
+                episodes_done += len(logs)
+                m = cell_metrics(logs)
+                results["cells"][terrain][str(level)] = m
+                done += 1
+                print(
+                    f"[{done}/{n_cells}] {terrain} level {level}: success {m['success']:.2f} E_v {m['E_v']:.3f} "
+                    f"r_c {m['r_c']:.1f}% ({time.perf_counter() - start:.0f} s)",
+                    flush=True,
+                )
+            per_level = {int(k): (v["success"], v["E_v"]) for k, v in results["cells"][terrain].items()}
+            results["l_ter"][terrain] = M.terrain_level(per_level)
+    finally:
+        if writer is not None:
+            writer.close()
+    rows = []
+    where = {"terrain": args.workspace_terrain, "level": args.workspace_level, "suite": args.suite}
     if args.workspace:
-        results["V_w_s"] = reach_test(args.policy, args.targets, args.seed, walking=False)
-        results["V_w_w"] = reach_test(args.policy, args.targets, args.seed + 1, walking=True)
+        for key, mode, seed in (("V_w_s", "standing", args.seed), ("V_w_w", "walking", args.seed + 1)):
+            rows += (new := reach_test(args.policy, args.targets, seed, mode, **where))
+            results[key] = reach_tests.workspace(_columns(new))
     if args.bottle:
-        results["bottle"] = reach_test(args.policy, args.bottle, args.seed + 2, walking=False, target_fn=bottle_target)
+        rows += (new := reach_test(args.policy, args.bottle, args.seed + 2, "bottle", **where))
+        results["bottle"] = reach_tests.workspace(_columns(new))
+    if rows:
+        reach_tests.write(out / reach_tests.FILE_NAME, rows)
     (out / "metrics.json").write_text(json.dumps(results, indent=2))
     (out / "metrics.md").write_text(_markdown(results))
-    print(f"tawbc-eval: wrote {out / 'metrics.json'} and {out / 'metrics.md'}")
+    print(f"tawbc-eval: wrote {out / 'metrics.json'} and {out / 'metrics.md'}" + (f", log {out / LOG_DIR}" if writer else ""))
     return 0
+
+
+def _columns(rows: list[dict]) -> dict[str, np.ndarray]:
+    return {k: np.array([r[k] for r in rows]) for k in reach_tests.SCHEMA.names}
 
 
 if __name__ == "__main__":

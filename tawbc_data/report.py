@@ -27,7 +27,8 @@ from pathlib import Path
 import numpy as np
 
 from tawbc_data import metrics as M
-from tawbc_data.dataset import DatasetError, find_datasets
+from tawbc_data import paper
+from tawbc_data.dataset import DatasetError, find_datasets, reach_tests
 from tawbc_data.dataset import features as F
 from tawbc_data.dataset.mcap_log import base_pitch
 from tawbc_data.sim import robot as R
@@ -50,9 +51,17 @@ def episode_records(paths: list[str | Path]) -> tuple[list[dict], list[str]]:
     from tawbc_data.dataset import Dataset
 
     records, problems = [], []
-    roots = [r for p in paths for r in find_datasets(p)]
-    for root in roots:
-        ds = Dataset(root)
+    roots = []
+    for p in paths:
+        try:
+            roots += find_datasets(p)
+        except DatasetError:
+            if not reach_tests.find([p]):  # an evaluation without --log still has its reach tests
+                raise
+    datasets = [Dataset(root) for root in roots]
+    check_versions(datasets)
+    for ds in datasets:
+        root = ds.root
         available = set(ds.features)
         computable = [m for m, need in METRIC_FEATURES.items() if all(f in available for f in need)]
         for m, need in METRIC_FEATURES.items():
@@ -68,9 +77,42 @@ def episode_records(paths: list[str | Path]) -> tuple[list[dict], list[str]]:
             c = {k: v[start : start + n].astype(np.float64) for k, v in cols.items()}
             rec = {"dataset": str(root), "episode": e, "frames": n, "driver": meta.get("driver", "unknown")}
             rec.update(terrain=meta.get("terrain", "unknown"), level=meta.get("level", -1), fell=bool(meta.get("fell", False)))
+            rec["suite"] = suite_of(meta)
             rec.update(_episode_sums(c, computable))
             records.append(rec)
     return records, problems
+
+
+def suite_of(meta: dict) -> str:
+    """The evaluation an episode belongs to: tawbc-eval logs name it; other episodes count as
+    ``simple`` on flat ground and ``complex`` elsewhere."""
+    return meta.get("suite") or ("simple" if meta.get("terrain") == "flat" else "complex")
+
+
+def check_versions(datasets) -> None:
+    """Datasets of different format versions are not pooled: one error naming two of them."""
+    seen: dict[tuple, Path] = {}
+    for ds in datasets:
+        version = (ds.info.get("codebase_version"), ds.meta.get("version"))
+        seen.setdefault(version, ds.root)
+        if len(seen) > 1:
+            (va, a), (vb, b) = list(seen.items())[:2]
+            raise DatasetError(
+                f"{b / 'meta/tawbc.json'}: schema version {vb[0]} / tawbc {vb[1]}, but {a / 'meta/tawbc.json'} has "
+                f"{va[0]} / tawbc {va[1]}; no metric is computed across format versions: report them separately"
+            )
+
+
+def reach_records(paths: list[str | Path]) -> dict[tuple[str, str, str], dict[str, np.ndarray]]:
+    """Every reach-test log under ``paths``, as columns per (policy, suite, mode)."""
+    groups: dict[tuple[str, str, str], list[dict]] = defaultdict(list)
+    for path in reach_tests.find(paths):
+        cols = reach_tests.read(path)
+        keys = np.stack([cols["policy"], cols["suite"], cols["mode"]], axis=1)
+        for key in {tuple(k) for k in keys.tolist()}:
+            mask = np.all(keys == np.array(key, dtype=object), axis=1)
+            groups[key].append({k: v[mask] for k, v in cols.items()})
+    return {k: {c: np.concatenate([p[c] for p in parts]) for c in reach_tests.SCHEMA.names} for k, parts in groups.items()}
 
 
 def _episode_sums(c: dict[str, np.ndarray], computable: list[str]) -> dict:
@@ -126,6 +168,7 @@ def mcap_records(paths: list[str | Path]) -> tuple[list[dict], list[str]]:
         force = np.stack([np.stack([col(f"force_{leg}_{a}") for a in "xyz"], -1) for leg in R.LEGS], 1)
         rec = {"dataset": str(path), "episode": meta["episode_index"], "frames": n, "driver": meta.get("driver", "unknown")}
         rec.update(terrain=meta.get("terrain", "unknown"), level=meta.get("level", -1), fell=bool(meta.get("fell", False)))
+        rec["suite"] = suite_of(meta)
         rec.update({f"sum_{m}": float(col(m).sum()) for m in FRAME_METRICS})
         rec["contacts_unexpected"], rec["contacts_total"] = M.contact_phases(force[1:], np.diff(feet, axis=0) * F.FPS)
         rec["pitch"] = col("pitch")
@@ -163,6 +206,123 @@ def tables(records: list[dict]) -> dict:
     return out
 
 
+SUITES = ("simple", "complex")
+WORKSPACE_KEYS = {"standing": "V_w_s", "walking": "V_w_w"}
+
+
+def method_rows(records: list[dict], reach: dict, suite: str) -> dict[str, dict]:
+    """{driver: the paper's columns} over one suite's episodes and reach tests. l_ter is the
+    mean over the suite's terrain types other than flat (the paper's single figure per method;
+    a type where level 0 already fails counts -1)."""
+    rows: dict[str, dict] = {}
+    for driver, d in tables([r for r in records if r["suite"] == suite]).items():
+        row = {k: d["all"][k] for k in COLUMNS}
+        types = [t for t in d["l_ter"] if t != "flat"]
+        row["l_ter"] = float(np.mean([d["l_ter"][t] for t in types])) if types else None
+        row["l_ter_types"] = {t: d["l_ter"][t] for t in types}
+        row["episodes"] = d["all"]["episodes"]
+        rows[driver] = row
+    for (driver, s, mode), cols in reach.items():
+        if s == suite and mode in WORKSPACE_KEYS:
+            w = reach_tests.workspace(cols)
+            row = rows.setdefault(driver, {})
+            row[WORKSPACE_KEYS[mode]] = w["volume"]
+            row[f"{WORKSPACE_KEYS[mode]}_reached"] = f"{w['reached']}/{w['targets']}"
+    return rows
+
+
+def _cell(ours, theirs) -> str:
+    text = "-" if ours is None else _fmt(float(ours))
+    return text if theirs is None else f"{text} ({theirs:g})"
+
+
+def paper_markdown(records: list[dict], reach: dict, labels: dict[str, str]) -> tuple[str, dict]:
+    """Table II (simple and complex) and Table III (ablations, complex) in the paper's layout:
+    each cell is ours, the paper's figure in brackets. Also returns the rows, for the CSV."""
+    lines = ["## Table II layout: simple and complex terrain", ""]
+    lines += ["Each cell: ours (the paper's). Methods by `--label` (defaults in `tawbc_data/paper.py`).", ""]
+    cols2 = paper.TABLE2_COLUMNS
+    lines += ["| terrain | method | policy | " + " | ".join(paper.COLUMN_TITLES[c] for c in cols2) + " | success |"]
+    lines += ["|" + " --- |" * (len(cols2) + 4)]
+    out: dict = {}
+    for suite in SUITES:
+        rows = method_rows(records, reach, suite)
+        out[suite] = rows
+        reported = paper.TABLE2[suite]
+        order = sorted(rows, key=lambda d: (list(reported).index(labels.get(d, d)) if labels.get(d, d) in reported else 99, d))
+        for driver in order:
+            row, theirs = rows[driver], reported.get(labels.get(driver, driver), {})
+            cells = [_cell(row.get(c), theirs.get(c)) for c in cols2]
+            lines.append(f"| {suite} | {labels.get(driver, driver)} | {driver} | " + " | ".join(cells)
+                         + f" | {_fmt(row.get('success', float('nan')))} |")  # fmt: skip
+    lines += ["", "## Table III layout: ablations over complex terrain", ""]
+    cols3 = paper.TABLE3_COLUMNS
+    lines += ["| method | policy | " + " | ".join(paper.COLUMN_TITLES[c] for c in cols3) + " | success |"]
+    lines += ["|" + " --- |" * (len(cols3) + 3)]
+    rows = out["complex"]
+    for method in paper.TABLE3:
+        for driver in sorted(d for d in rows if labels.get(d, d) == method):
+            cells = [_cell(rows[driver].get(c), paper.TABLE3[method][c]) for c in cols3]
+            lines.append(
+                f"| {method} | {driver} | " + " | ".join(cells) + f" | {_fmt(rows[driver].get('success', float('nan')))} |"
+            )
+    lines += ["", "Ablations: " + "; ".join(f"{k} {v}" for k, v in paper.ABLATIONS.items()) + ".", ""]
+    return "\n".join(lines), out
+
+
+def write_paper_csv(rows: dict, labels: dict[str, str], out: Path) -> None:
+    keys = ("V_w_s", "V_w_w", "l_ter", *COLUMNS, "episodes", "V_w_s_reached", "V_w_w_reached")
+    with open(out / "paper_tables.csv", "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["suite", "method", "policy", *keys])
+        for suite, by_driver in rows.items():
+            for driver, row in sorted(by_driver.items()):
+                w.writerow([suite, labels.get(driver, driver), driver, *(row.get(k, "") for k in keys)])
+
+
+def hull_plot(reach: dict, labels: dict[str, str], out: Path) -> list[Path]:
+    """Reached EE targets (sampling frame S) and their convex hulls, side (x-z) and top (x-y)
+    views, standing and walking, one figure per suite."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from scipy.spatial import ConvexHull, QhullError
+
+    paths = []
+    for suite in SUITES:
+        modes = [m for m in WORKSPACE_KEYS if any(k[1] == suite and k[2] == m for k in reach)]
+        if not modes:
+            continue
+        fig, axes = plt.subplots(len(modes), 2, figsize=(9, 3.6 * len(modes)), squeeze=False)
+        for row, mode in enumerate(modes):
+            for (driver, s, m), cols in sorted(reach.items()):
+                if s != suite or m != mode:
+                    continue
+                pts = reach_tests.targets_s(cols)[reach_tests.reached(cols)]
+                label = f"{labels.get(driver, driver)}: {reach_tests.workspace(cols)['volume']:.3f} m^3"
+                for ax, (i, j) in zip(axes[row], ((0, 2), (0, 1)), strict=True):
+                    (line,) = ax.plot(pts[:, i], pts[:, j], ".", ms=3, alpha=0.6, label=label)
+                    if len(pts) >= 3:
+                        try:
+                            hull = ConvexHull(pts[:, [i, j]])
+                        except QhullError:
+                            continue
+                        ring = np.append(hull.vertices, hull.vertices[0])
+                        ax.plot(pts[ring, i], pts[ring, j], "-", color=line.get_color(), lw=1)
+            for ax, (x, y) in zip(axes[row], (("x", "z"), ("x", "y")), strict=True):
+                ax.set_xlabel(f"{x} in S (m)")
+                ax.set_ylabel(f"{y} in S (m)")
+                ax.set_aspect("equal", adjustable="datalim")
+                ax.set_title(f"{suite}, {mode}: reached targets, {'side' if y == 'z' else 'top'} view")
+            _legend(axes[row][0])
+        fig.tight_layout()
+        paths.append(out / f"reach_hulls_{suite}.png")
+        fig.savefig(paths[-1], dpi=90)
+        plt.close(fig)
+    return paths
+
+
 def _fmt(v) -> str:
     return "n/a" if isinstance(v, float) and np.isnan(v) else (f"{v:.3f}" if isinstance(v, float) else str(v))
 
@@ -186,8 +346,7 @@ def markdown(result: dict, problems: list[str], sources: list[str]) -> str:
         for t, levels in d["cells"].items():
             for lv, m in levels.items():
                 lines.append(f"| {driver} | {t} | {lv} | {m['episodes']} | " + " | ".join(_fmt(m[k]) for k in COLUMNS) + " |")
-    lines += ["", "V_w^s and V_w^w come from reach tests (`tawbc-eval --workspace`), which these datasets do not hold.", ""]
-    return "\n".join(lines)
+    return "\n".join(lines) + "\n"
 
 
 def write_csv(result: dict, out: Path) -> None:
@@ -205,6 +364,11 @@ def write_csv(result: dict, out: Path) -> None:
             for t, levels in d["cells"].items():
                 for lv, m in levels.items():
                     w.writerow([driver, t, lv, m["episodes"], m["frames"], *(m[k] for k in COLUMNS)])
+
+
+def _legend(ax) -> None:
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=7)
 
 
 def plots(result: dict, out: Path) -> list[Path]:
@@ -225,7 +389,7 @@ def plots(result: dict, out: Path) -> list[Path]:
         ax.set_xlabel("level")
         ax.set_ylim(-0.05, 1.05)
     axes[0][0].set_ylabel("success")
-    axes[0][0].legend(fontsize=7)
+    _legend(axes[0][0])
     fig.tight_layout()
     paths.append(out / "success_vs_level.png")
     fig.savefig(paths[-1], dpi=90)
@@ -237,7 +401,7 @@ def plots(result: dict, out: Path) -> list[Path]:
             vals = [c[m] for levels in d["cells"].values() for c in levels.values() if not np.isnan(c[m])]
             ax[i].hist(vals, bins=15, alpha=0.5, label=driver)
         ax[i].set_title(f"{m} per cell")
-    ax[0].legend(fontsize=7)
+    _legend(ax[0])
     fig.tight_layout()
     paths.append(out / "tracking_errors.png")
     fig.savefig(paths[-1], dpi=90)
@@ -261,7 +425,7 @@ def pitch_plot(records: list[dict], out: Path) -> Path:
         ax.plot(np.arange(len(r["pitch"])) / F.FPS, r["pitch"], label=f"{r['driver']} ({r['terrain']} {r['level']})")
     ax.set_xlabel("s")
     ax.set_ylabel("base pitch (rad)")
-    ax.legend(fontsize=7)
+    _legend(ax)
     fig.tight_layout()
     path = out / "base_pitch.png"
     fig.savefig(path, dpi=90)
@@ -269,29 +433,52 @@ def pitch_plot(records: list[dict], out: Path) -> Path:
     return path
 
 
+def _parse_labels(items: list[str]) -> dict[str, str]:
+    labels = dict(paper.DEFAULT_LABELS)
+    for item in items:
+        driver, sep, method = item.partition("=")
+        if not sep or not driver or not method:
+            raise ValueError(f"--label {item!r} is invalid; allowed: POLICY=METHOD, e.g. my-run=TA-WBC")
+        labels[driver] = method
+    return labels
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="tawbc-report", description=__doc__.split("\n\n")[0])
-    p.add_argument("datasets", nargs="+", help="datasets, or folders of datasets")
+    p.add_argument("datasets", nargs="+", help="datasets, tawbc-eval output folders (--log, --workspace), or folders of them")
     p.add_argument("--out", required=True, help="output folder, e.g. reports/NAME")
     p.add_argument(
         "--mcap", action="store_true", help="read MCAP logs (tawbc-collect --mcap) under the paths instead of datasets"
     )
+    p.add_argument(
+        "--label", action="append", default=[], metavar="POLICY=METHOD", help="name a policy's rows in the paper's tables"
+    )
     args = p.parse_args(argv)
     try:
+        labels = _parse_labels(args.label)
+    except ValueError as err:
+        print(f"tawbc-report: error: {err}", file=sys.stderr)
+        return 2
+    try:
         records, problems = (mcap_records if args.mcap else episode_records)(args.datasets)
+        reach = reach_records(args.datasets)
     except DatasetError as err:
         print(f"tawbc-report: error: {err}", file=sys.stderr)
         return 1
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     result = tables(records)
-    (out / "report.md").write_text(markdown(result, problems, args.datasets))
+    text, rows = paper_markdown(records, reach, labels)
+    (out / "report.md").write_text(markdown(result, problems, args.datasets) + "\n" + text)
     write_csv(result, out)
+    write_paper_csv(rows, labels, out)
     plots(result, out)
     pitch_plot(records, out)
+    hull_plot(reach, labels, out)
     for problem in problems:
         print(f"tawbc-report: warning: {problem}", file=sys.stderr)
-    print(f"tawbc-report: {len(records)} episodes of {len(result)} policies; wrote {out / 'report.md'}")
+    n_reach = sum(len(c["hit"]) for c in reach.values())
+    print(f"tawbc-report: {len(records)} episodes of {len(result)} policies, {n_reach} reach tests; wrote {out / 'report.md'}")
     return 0
 
 

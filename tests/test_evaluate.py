@@ -4,8 +4,10 @@ from __future__ import annotations
 
 import json
 
+import numpy as np
 import pytest
 
+from tawbc_data.dataset import reach_tests
 from tawbc_data.evaluate import main
 
 
@@ -13,7 +15,7 @@ from tawbc_data.evaluate import main
 def test_eval_writes_the_papers_metrics(tmp_path):
     out = tmp_path / "ev"
     code = main(["--policy", "wbc", "--terrain", "flat", "--levels", "0-1", "--episodes", "2", "--targets-per-episode", "1",
-                 "--workspace", "--targets", "8", "--bottle", "3", "--out", str(out)])  # fmt: skip
+                 "--workspace", "--targets", "8", "--bottle", "3", "--log", "--out", str(out)])  # fmt: skip
     assert code == 0
     result = json.loads((out / "metrics.json").read_text())
     cell = result["cells"]["flat"]["0"]
@@ -23,6 +25,26 @@ def test_eval_writes_the_papers_metrics(tmp_path):
     assert result["V_w_s"]["targets"] == 8 and result["V_w_s"]["volume"] >= 0
     assert result["bottle"]["targets"] == 3 and 0 <= result["bottle"]["reached"] <= 3
     assert "| flat | 0 |" in (out / "metrics.md").read_text()
+
+    # the reach tests are logged: their rows give V_w again, and no goal swap counts as a hit
+    cols = reach_tests.read(out / reach_tests.FILE_NAME)
+    assert list(cols["mode"]).count("standing") == 8 and list(cols["mode"]).count("bottle") == 3
+    standing = cols["mode"] == "standing"
+    assert reach_tests.workspace(cols, standing) == result["V_w_s"]
+    assert np.all(cols["pos_error"] > 1e-6)  # the error of the last frame is to the test's own goal
+    # the episodes are logged: tawbc-report finds the same success, l_ter and V_w from the files alone
+    from tawbc_data.report import episode_records, method_rows, reach_records, tables
+
+    records, problems = episode_records([out])
+    assert problems == [] and len(records) == 4 and {r["suite"] for r in records} == {"simple"}
+    t = tables(records)["wbc"]
+    assert t["l_ter"]["flat"] == result["l_ter"]["flat"]
+    for level in ("0", "1"):
+        assert t["cells"]["flat"][int(level)]["success"] == result["cells"]["flat"][level]["success"]
+        assert t["cells"]["flat"][int(level)]["E_eep"] == pytest.approx(result["cells"]["flat"][level]["E_eep"], rel=0.1)
+    row = method_rows(records, reach_records([out]), "simple")["wbc"]
+    assert row["V_w_s"] == result["V_w_s"]["volume"] and row["V_w_w"] == result["V_w_w"]["volume"]
+    assert main(["--policy", "wbc", "--terrain", "flat", "--levels", "0", "--episodes", "1", "--log", "--out", str(out)]) == 2
 
 
 @pytest.mark.parametrize(

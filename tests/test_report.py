@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pytest
 
@@ -89,3 +91,72 @@ def test_mcap_logs_give_the_same_numbers_as_the_dataset(tmp_path):
     assert main([str(root / "mcap"), "--mcap", "--out", str(tmp_path / "rep")]) == 0
     assert (tmp_path / "rep" / "base_pitch.png").exists()
     assert main([str(tmp_path / "rep"), "--mcap", "--out", str(tmp_path / "rep2")]) == 1
+
+
+def _reach_rows(policy: str, suite: str, mode: str, points, reached) -> list[dict]:
+    rows = []
+    for i, (p, ok) in enumerate(zip(points, reached, strict=True)):
+        row = {"policy": policy, "suite": suite, "mode": mode, "terrain": "flat", "level": 0, "seed": i}
+        row.update({f"target_s_{a}": float(v) for a, v in zip("xyz", p, strict=True)})
+        row.update({f"target_w_{a}": float(v) for a, v in zip("xyz", p, strict=True)})
+        row.update(pos_error=0.01 if ok else 0.2, rot_error=0.1, hit=bool(ok), arm_contact=False, fell=False)
+        rows.append(row)
+    return rows
+
+
+def test_workspace_from_reach_logs_is_the_hull_of_the_reached_targets(tmp_path):
+    """Known geometry: the reached targets are the corners and centre of a 0.5 m cube, the
+    missed ones lie far outside it; V_w must be the cube's volume, whatever the misses."""
+    from tawbc_data.dataset import reach_tests
+    from tawbc_data.report import method_rows, reach_records
+
+    corners = np.array([[x, y, z] for x in (0, 0.5) for y in (0, 0.5) for z in (0, 0.5)])
+    far = np.array([[3.0, 0, 0], [0, -4.0, 0], [0, 0, 5.0]])
+    points = np.concatenate([corners, [[0.25, 0.25, 0.25]], far])
+    ok = [True] * 9 + [False] * 3
+    rows = _reach_rows("ta-wbc", "simple", "standing", points, ok)
+    rows += _reach_rows("ta-wbc", "simple", "walking", corners[:4] * [1, 1, 0] + [0, 0, 0.1], [True] * 4)  # flat: no volume
+    (tmp_path / "ev").mkdir()
+    reach_tests.write(tmp_path / "ev" / reach_tests.FILE_NAME, rows)
+    reach = reach_records([tmp_path])
+    assert set(reach) == {("ta-wbc", "simple", "standing"), ("ta-wbc", "simple", "walking")}
+    row = method_rows([], reach, "simple")["ta-wbc"]
+    assert row["V_w_s"] == pytest.approx(0.125) and row["V_w_s_reached"] == "9/12"
+    assert row["V_w_w"] == 0.0
+    # an evaluation folder without episodes still reports its reach tests, in the paper's layout
+    assert main([str(tmp_path / "ev"), "--out", str(tmp_path / "rep")]) == 0
+    text = (tmp_path / "rep" / "report.md").read_text()
+    assert "| simple | TA-WBC | ta-wbc | 0.125 (0.884) | 0.000 (0.847) |" in text
+    assert (tmp_path / "rep" / "reach_hulls_simple.png").exists()
+    assert "simple,TA-WBC,ta-wbc,0.125" in (tmp_path / "rep" / "paper_tables.csv").read_text()
+
+
+def test_labels_name_the_papers_rows_and_bad_labels_get_one_error(small_dataset, tmp_path, capsys):
+    assert main([str(small_dataset), "--out", str(tmp_path / "rep"), "--label", "wbc=PL+IK"]) == 0
+    text = (tmp_path / "rep" / "report.md").read_text()
+    assert "| complex | PL+IK | wbc |" in text and "(0.082)" in text  # the paper's E_v of PL+IK, complex terrain
+    assert main([str(small_dataset), "--out", str(tmp_path / "rep"), "--label", "wbc"]) == 2
+    assert "--label 'wbc' is invalid" in capsys.readouterr().err
+
+
+def test_datasets_of_different_format_versions_are_one_error(small_dataset, tmp_path, capsys):
+    import shutil
+
+    from tawbc_data.dataset.meta import TAWBC_PATH, read_json
+
+    other = tmp_path / "old"
+    shutil.copytree(small_dataset, other)
+    meta = read_json(other / TAWBC_PATH)
+    (other / TAWBC_PATH).write_text(json.dumps({**meta, "version": 0}))
+    assert main([str(small_dataset), str(other), "--out", str(tmp_path / "rep")]) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and str(other / TAWBC_PATH) in err[0] and "format versions" in err[0]
+
+
+def test_a_damaged_reach_log_is_one_error_naming_it(tmp_path, capsys):
+    from tawbc_data.dataset import reach_tests
+
+    (tmp_path / "ev").mkdir()
+    (tmp_path / "ev" / reach_tests.FILE_NAME).write_bytes(b"PAR1 not really")
+    assert main([str(tmp_path / "ev"), "--out", str(tmp_path / "rep")]) == 1
+    assert f"{tmp_path / 'ev' / reach_tests.FILE_NAME}: not a readable reach-test log" in capsys.readouterr().err
