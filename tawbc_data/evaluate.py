@@ -5,13 +5,18 @@ commands follow the training distributions and run simultaneously; an episode la
 ``--targets-per-episode`` EE goals (10 by default, T_i = 3 s each). Metrics per terrain
 type and level (E_v, E_yaw, E_eep, E_eeo, success, r_c, base pitch range) pool all
 frames and contact phases of that cell's episodes; l_ter per type follows from the
-per-level success and E_v. With ``--workspace`` the reach tests run on quasi-level
-ground: targets drawn from the FCP sphere, each commanded for 1.5 s and held 1.5 s,
-standing (V_w^s) and walking (V_w^w); a target counts as reached when, during the last
-0.5 s, E_eep <= 0.03 m and E_eeo <= 0.2 rad with no arm contact. ``--bottle N`` tries N
-standing grasps 0.10 m above the ground in front, gripper down (the paper's bottle).
+per-level success and E_v. With ``--workspace`` the reach tests run (on quasi-level ground
+by default, ``--workspace-terrain``/``--workspace-level`` otherwise): targets drawn from
+the FCP sphere, each commanded for 1.5 s and held 1.5 s, standing (V_w^s) and walking
+(V_w^w); a target counts as reached when, during the last 0.5 s, E_eep <= 0.03 m and
+E_eeo <= 0.2 rad with no arm contact. ``--bottle N`` tries N standing grasps 0.10 m above
+the ground in front, gripper down (the paper's bottle). ``--mixed-course N`` runs N
+episodes of the mixed course (``mixed_course``: reach on flat ground, then slopes, stairs
+and steps in a row).
 
-Writes ``metrics.json`` and ``metrics.md`` into ``--out``.
+Writes ``metrics.json`` and ``metrics.md`` into ``--out``; with ``--log`` every episode
+also goes into the dataset ``<out>/episodes`` (suite ``simple``/``complex``/``mixed``),
+and the reach tests always into ``<out>/reach_tests.parquet``: tawbc-report reads both.
 """
 
 from __future__ import annotations
@@ -38,8 +43,8 @@ from tawbc_data.sim import robot as R
 from tawbc_data.sim.commands import EE_GOAL_INTERVAL, BaseCommand, sample_base_command, sampling_frame
 from tawbc_data.sim.env import B2Z1Env, EnvConfig
 from tawbc_data.sim.mjcf import CONTROL_DT
-from tawbc_data.sim.rotations import geodesic_angle, mat_from_quat, rpy_from_mat
-from tawbc_data.sim.terrain import NUM_LEVELS, TERRAIN_TYPES
+from tawbc_data.sim.rotations import geodesic_angle, mat_from_quat, rpy_from_mat, yaw_from_quat
+from tawbc_data.sim.terrain import NUM_LEVELS, TERRAIN_TYPES, TILE_SIZE
 
 REACH_MOVE_S, REACH_HOLD_S, REACH_CHECK_S = 1.5, 1.5, 0.5
 REACH_MARGIN_S = 0.1
@@ -241,6 +246,88 @@ def reach_test(
     return rows
 
 
+MIXED_SPEED = 0.5  # m/s along the course row
+MIXED_REACH_GOALS = 3  # EE goals of the standing reach segment on the flat tile
+STEER_YAW_GAIN, STEER_Y_GAIN, STEER_MAX = 1.5, 0.5, 0.5  # the scripted operator's heading control
+
+
+def _sub_log(log: EpisodeLog, start: int, stop: int) -> EpisodeLog:
+    out = EpisodeLog(fell=log.fell)
+    for f in dataclasses.fields(EpisodeLog):
+        if f.name != "fell":
+            setattr(out, f.name, getattr(log, f.name)[start:stop])
+    return out
+
+
+def mixed_course(policy_name: str, episodes: int, seed: int, level: int, writer=None) -> dict:
+    """The mixed course: standing on the flat tile of the course row ``level``, the robot
+    tracks ``MIXED_REACH_GOALS`` EE goals of the FCP sampler (3 s each); then a scripted
+    operator walks it along the row (+x) at ``MIXED_SPEED`` across slope up, slope down,
+    stairs up, stairs down and steps, steering it back to the row's centre line, while the EE
+    goals go on. Success: no fall and the far edge of the last tile reached in time.
+    Returns the metrics of the reach segment, of the traverse, and the success."""
+    config = EnvConfig(
+        terrain="course",
+        level=level,
+        episode_length_s=3600.0,
+        base_command_interval_s=3600.0,
+        exteroception=policy_exteroception(policy_name),
+    )
+    env = B2Z1Env(config)
+    policy = load_policy(policy_name, env.course)
+    row = sorted((t for t in env.course.tiles if t.level == level), key=lambda t: t.centre[0])
+    if row[0].kind != "flat":
+        raise ValueError(f"the course row of level {level} does not start with a flat tile")
+    start_x, y_row = row[0].centre
+    end_x = row[-1].centre[0] + TILE_SIZE / 2
+    reach_steps = round(MIXED_REACH_GOALS * EE_GOAL_INTERVAL / CONTROL_DT)
+    max_steps = reach_steps + round(1.5 * (end_x - start_x) / MIXED_SPEED / CONTROL_DT)
+    reach_logs, walk_logs, done, progress = [], [], [], []
+    for i in range(episodes):
+        obs, info = env.reset(seed=seed + i, options={"spawn": (start_x, y_row, 0.0)})
+        env.set_base_command(BaseCommand())
+        policy.reset(1)
+        log = EpisodeLog()
+        buf = EpisodeBuffer(log_features(config.exteroception), max_steps) if writer is not None else None
+        finished = False
+        for t in range(max_steps):
+            if t >= reach_steps:  # the operator: forward, heading back to the row's line
+                yaw_ref = -np.clip(STEER_Y_GAIN * (info["base_pos"][1] - y_row), -0.3, 0.3)
+                err = np.angle(np.exp(1j * (yaw_from_quat(info["base_quat"]) - yaw_ref)))
+                # seen in the next observation, as any command change
+                env.set_base_command(BaseCommand(MIXED_SPEED, float(np.clip(-STEER_YAW_GAIN * err, -STEER_MAX, STEER_MAX))))
+            mean, _ = policy.act(batch_obs([obs]), [info])
+            prev_feet = info["foot_pos"]
+            state = observed_state(obs, info, env) if buf is not None else None
+            obs, reward, terminated, _, info = env.step(mean[0])
+            log.record(info, prev_feet)
+            if buf is not None:
+                buf.add({**state, F.REWARD: reward})
+            finished = info["base_pos"][0] >= end_x
+            if terminated or finished:
+                break
+        log.fell = bool(info["fall"] or info["numerical_instability"])
+        n = len(log.pitch)
+        reach_logs.append(_sub_log(log, 0, min(n, reach_steps)))
+        if n > reach_steps:
+            walk_logs.append(_sub_log(log, reach_steps, n))
+        done.append(finished and not log.fell)
+        progress.append(float(np.clip((info["base_pos"][0] - start_x) / (end_x - start_x), 0.0, 1.0)))
+        if writer is not None:
+            meta = {**episode_meta(env, seed + i, policy.name, log.fell), "suite": "mixed", "finished": bool(done[-1])}
+            writer.append_episode(buf.columns(), task_name(policy.name, "the mixed course", level), meta)
+        print(f"mixed course {i + 1}/{episodes}: {'done' if done[-1] else 'fell' if log.fell else 'too slow'}, "
+              f"{progress[-1]:.0%} of the way", flush=True)  # fmt: skip
+    return {
+        "level": level,
+        "episodes": episodes,
+        "success": float(np.mean(done)),
+        "progress": float(np.mean(progress)),
+        "reach": cell_metrics(reach_logs),
+        "traverse": cell_metrics(walk_logs) if walk_logs else None,
+    }
+
+
 def _parse_levels(text: str) -> list[int]:
     try:
         lo, _, hi = text.partition("-")
@@ -270,6 +357,17 @@ def _markdown(results: dict) -> str:
             f"V_w^s = {results['V_w_s']['volume']:.3f} m^3 ({results['V_w_s']['reached']}/{results['V_w_s']['targets']})",
         ]
         lines += [f"V_w^w = {results['V_w_w']['volume']:.3f} m^3 ({results['V_w_w']['reached']}/{results['V_w_w']['targets']})"]
+    if "mixed_course" in results:
+        mc = results["mixed_course"]
+        lines += ["", f"Mixed course (level {mc['level']}, {mc['episodes']} episodes): success {mc['success']:.2f}, "
+                  f"{mc['progress']:.0%} of the way on average", ""]  # fmt: skip
+        lines += ["| segment | E_v (m/s) | E_yaw (rad/s) | E_eep (m) | E_eeo (rad) | r_c (%) | pitch range (rad) |"]
+        lines += ["| --- | --- | --- | --- | --- | --- | --- |"]
+        for name in ("reach", "traverse"):
+            if mc[name]:
+                m = mc[name]
+                lines.append(f"| {name} | {m['E_v']:.3f} | {m['E_yaw']:.3f} | {m['E_eep']:.3f} | {m['E_eeo']:.3f} "
+                             f"| {m['r_c']:.2f} | {m['pitch_range']:.3f} |")  # fmt: skip
     if "bottle" in results:
         lines += ["", f"grasps 0.10 m above the ground reached: {results['bottle']['reached']}/{results['bottle']['targets']}"]
     return "\n".join(lines) + "\n"
@@ -288,6 +386,10 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--workspace-terrain", default="flat", help="terrain of the reach tests: a type or 'mix' (default flat)")
     parser.add_argument("--workspace-level", type=int, default=0, help="terrain level of the reach tests (default 0)")
     parser.add_argument("--bottle", type=int, default=0, help="also try N standing grasps 0.10 m above the ground")
+    parser.add_argument(
+        "--mixed-course", type=int, default=0, metavar="N", help="also run N episodes of the mixed course (reach, then terrain)"
+    )
+    parser.add_argument("--mixed-level", type=int, default=4, help="terrain level of the mixed course (default 4)")
     parser.add_argument("--out", required=True, help="output folder for metrics.json and metrics.md")
     parser.add_argument(
         "--log", action="store_true", help="also log every episode as a dataset in <out>/episodes (for tawbc-report)"
@@ -314,9 +416,16 @@ def _check_args(args) -> None:
     _parse_levels(args.levels)
     if not 0 <= args.workspace_level < NUM_LEVELS:
         raise ValueError(f"--workspace-level {args.workspace_level} is out of range; allowed: 0 to {NUM_LEVELS - 1}")
-    if args.bottle < 0:
-        raise ValueError(f"--bottle {args.bottle} is out of range; allowed: >= 0")
-    for name in ("episodes", "targets_per_episode", "targets"):
+    if args.bottle < 0 or args.mixed_course < 0:
+        flag, value = ("--bottle", args.bottle) if args.bottle < 0 else ("--mixed-course", args.mixed_course)
+        raise ValueError(f"{flag} {value} is out of range; allowed: >= 0")
+    if not 0 <= args.mixed_level < NUM_LEVELS:
+        raise ValueError(f"--mixed-level {args.mixed_level} is out of range; allowed: 0 to {NUM_LEVELS - 1}")
+    if args.episodes < 0:
+        raise ValueError(
+            f"--episodes {args.episodes} is out of range; allowed: >= 0 (0: only the reach tests or the mixed course)"
+        )
+    for name in ("targets_per_episode", "targets"):
         if getattr(args, name) < 1:
             raise ValueError(f"--{name.replace('_', '-')} {getattr(args, name)} is out of range; allowed: >= 1")
     log = Path(args.out) / LOG_DIR
@@ -361,7 +470,7 @@ def main(argv: list[str] | None = None) -> int:
     extero = policy_exteroception(args.policy)
     writer = _log_writer(out, args, extero) if args.log else None
     try:
-        for terrain in terrains:
+        for terrain in terrains if args.episodes else []:
             results["cells"][terrain] = {}
             for level in levels:
                 env = B2Z1Env(EnvConfig(terrain=terrain, level=level, episode_length_s=seconds, exteroception=extero))
@@ -381,6 +490,8 @@ def main(argv: list[str] | None = None) -> int:
                 )
             per_level = {int(k): (v["success"], v["E_v"]) for k, v in results["cells"][terrain].items()}
             results["l_ter"][terrain] = M.terrain_level(per_level)
+        if args.mixed_course:
+            results["mixed_course"] = mixed_course(args.policy, args.mixed_course, args.seed + 3, args.mixed_level, writer)
     finally:
         if writer is not None:
             writer.close()

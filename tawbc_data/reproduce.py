@@ -9,7 +9,8 @@
 3. evaluate on the same held-out seeds, every episode and reach test logged: simple terrain
    (flat, quasi-level ground) BL+IK, Blind WBC, TA-WBC, and pi_s and pi_l for reference; complex terrain
    (the six types, levels 0-9) BL+IK, PL+IK, TA-WBC and (a)-(e); reach tests standing and
-   walking on each;
+   walking on each; the mixed course (reach on flat ground, then slopes, stairs and steps)
+   for TA-WBC against pi_s and pi_l;
 4. tawbc-report over the logs: <out>/report/report.md holds Table II and Table III beside the
    paper's numbers.
 
@@ -53,6 +54,7 @@ DATASETS = {
 }
 SIMPLE = ("blind-loco", "blind-wbc", "ta-wbc", "wbc", "loco")
 COMPLEX = ("blind-loco", "loco", *STUDENTS)
+MIXED = ("ta-wbc", "wbc", "loco")  # the student against each single expert
 
 
 @dataclass(frozen=True)
@@ -71,6 +73,8 @@ class Scale:
     targets_per_episode: int = 4  # EE goals of 3 s per evaluation episode (the paper: 10)
     reach_targets: int = 100  # per suite and mode (the paper: 1000)
     reach_level: int = 4  # terrain level of the complex reach tests
+    mixed_episodes: int = 5  # of the mixed course
+    mixed_level: int = 4
 
     def scaled(self, k: float) -> Scale:
         r = lambda x: max(1, round(x * k))  # noqa: E731
@@ -78,13 +82,20 @@ class Scale:
             self,
             **{
                 f: r(getattr(self, f))
-                for f in ("wbc_episodes", "loco_episodes", "dagger_episodes", "simple_episodes", "complex_episodes")
+                for f in (
+                    "wbc_episodes",
+                    "loco_episodes",
+                    "dagger_episodes",
+                    "simple_episodes",
+                    "complex_episodes",
+                    "mixed_episodes",
+                )
             },
             reach_targets=max(4, round(self.reach_targets * k)),
         )
 
 
-QUICK = Scale(1, 2, 2.0, "0-1", 1, 0, 1, 1, 0, 1, 1, 1, 4, 1)
+QUICK = Scale(1, 2, 2.0, "0-1", 1, 0, 1, 1, 0, 1, 1, 1, 4, 1, 1, 0)
 
 
 def _stage(text: str) -> float:
@@ -153,6 +164,11 @@ def evaluations(out: Path, scale: Scale) -> list[tuple[Path, list[str]]]:
                 where = ["--terrain", "mix", "--levels", scale.levels, "--episodes", str(scale.complex_episodes)]
                 where += ["--workspace-terrain", "mix", "--workspace-level", str(scale.reach_level)]
             jobs.append((out / "eval" / suite / name, ["--policy", policy, *where, "--suite", suite, *common]))
+    for name in MIXED:
+        policy = str(out / "students" / name) if name in STUDENTS else name
+        args = ["--policy", policy, "--episodes", "0", "--mixed-course", str(scale.mixed_episodes)]
+        args += ["--mixed-level", str(scale.mixed_level), "--seed", str(EVAL_SEED), "--log"]
+        jobs.append((out / "eval" / "mixed" / name, args))
     return jobs
 
 

@@ -7,6 +7,7 @@ import json
 import numpy as np
 import pytest
 
+from tawbc_data.dataset import features as F
 from tawbc_data.dataset import reach_tests
 from tawbc_data.evaluate import main
 
@@ -54,10 +55,31 @@ def test_eval_writes_the_papers_metrics(tmp_path):
         (["--policy", "loco", "--terrain", "ice"], "--terrain 'ice' is unknown; allowed: mix, flat"),
         (["--policy", "loco", "--levels", "3-12"], "--levels '3-12' is out of range"),
         (["--policy", "loco", "--levels", "x"], "--levels 'x' is invalid"),
-        (["--policy", "loco", "--episodes", "0"], "--episodes 0 is out of range"),
+        (["--policy", "loco", "--episodes", "-1"], "--episodes -1 is out of range"),
+        (["--policy", "loco", "--mixed-level", "10"], "--mixed-level 10 is out of range"),
     ],
 )
 def test_bad_input_is_one_line_and_exit_code_2(args, message, tmp_path, capsys):
     assert main([*args, "--out", str(tmp_path)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and message in err[0]
+
+
+@pytest.mark.slow
+def test_the_mixed_course_reaches_then_crosses_every_terrain_type(tmp_path):
+    out = tmp_path / "mixed"
+    args = ["--policy", "loco", "--terrain", "flat", "--levels", "0", "--episodes", "1", "--targets-per-episode", "1"]
+    assert main([*args, "--mixed-course", "1", "--mixed-level", "1", "--log", "--out", str(out)]) == 0
+    mc = json.loads((out / "metrics.json").read_text())["mixed_course"]
+    assert mc["episodes"] == 1 and mc["level"] == 1
+    assert mc["success"] == 1.0 and mc["progress"] == 1.0  # pi_l crosses the level-1 row
+    assert mc["reach"]["E_eep"] > 0 and mc["traverse"]["E_v"] > 0
+    from tawbc_data.dataset import load
+
+    frames = load(out / "episodes")
+    mixed = [m for m in frames.episode_meta if m["suite"] == "mixed"]
+    assert len(mixed) == 1 and mixed[0]["finished"]
+    first = int(frames.episode_start[-1])
+    x = frames[F.BASE_POSE][first:, 0]
+    assert x[-1] - x[0] > 5 * 8.0 - 1.0  # five tiles of 8 m after the flat one's half
+    assert "Mixed course (level 1" in (out / "metrics.md").read_text()

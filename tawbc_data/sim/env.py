@@ -260,9 +260,13 @@ class B2Z1Env(gym.Env):
 
     # ------------------------------------------------------------------ gym API
     def reset(self, *, seed: int | None = None, options: dict | None = None):
+        """``options={"spawn": (x, y, yaw)}`` places the robot there (the mixed-course protocol);
+        by default it spawns on a random tile's platform with a random heading."""
         super().reset(seed=seed)
+        options = dict(options or {})
+        spawn = options.pop("spawn", None)
         if options:
-            raise ValueError(f"reset options {sorted(options)} are unknown; B2Z1Env.reset takes none")
+            raise ValueError(f"reset options {sorted(options)} are unknown; allowed: spawn")
         rng = self.np_random
         if self.config.domain_randomization:
             self._apply_physics_params(
@@ -276,6 +280,9 @@ class B2Z1Env(gym.Env):
         tile = self._spawn_tiles[int(rng.integers(len(self._spawn_tiles)))]
         xy = np.array(tile.centre) + rng.uniform(-SPAWN_JITTER, SPAWN_JITTER, 2)
         yaw = float(rng.uniform(-np.pi, np.pi))
+        if spawn is not None:
+            x, y, yaw = (float(v) for v in spawn)
+            xy = np.array([x, y])
         d.qpos[:3] = (xy[0], xy[1], self.course.height(xy[0], xy[1]) + NOMINAL_HEIGHT + 0.005)
         d.qpos[3:7] = (np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2))
         d.qpos[self._leg_q_adr] = R.DEFAULT_LEG_Q
