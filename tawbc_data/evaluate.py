@@ -284,8 +284,7 @@ def mixed_course(policy_name: str, episodes: int, seed: int, level: int, writer=
     max_steps = reach_steps + round(1.5 * (end_x - start_x) / MIXED_SPEED / CONTROL_DT)
     reach_logs, walk_logs, done, progress = [], [], [], []
     for i in range(episodes):
-        obs, info = env.reset(seed=seed + i, options={"spawn": (start_x, y_row, 0.0)})
-        env.set_base_command(BaseCommand())
+        obs, info = env.reset(seed=seed + i, options={"spawn": (start_x, y_row, 0.0), "base_command": (0.0, 0.0)})
         policy.reset(1)
         log = EpisodeLog()
         buf = EpisodeBuffer(log_features(config.exteroception), max_steps) if writer is not None else None

@@ -79,8 +79,50 @@ def episode_records(paths: list[str | Path]) -> tuple[list[dict], list[str]]:
             rec.update(terrain=meta.get("terrain", "unknown"), level=meta.get("level", -1), fell=bool(meta.get("fell", False)))
             rec["suite"] = suite_of(meta)
             rec.update(_episode_sums(c, computable))
+            if rec["suite"] == "mixed" and F.BASE_COMMAND in c:
+                rec["segments"] = _mixed_segments(c, computable, rec, bool(meta.get("finished", False)))
             records.append(rec)
     return records, problems
+
+
+def _mixed_segments(c: dict[str, np.ndarray], computable: list[str], rec: dict, finished: bool) -> dict:
+    """A mixed-course episode as its two segments: the standing reach (the frames before the
+    first walking command) and the traverse (the rest)."""
+    moving = np.flatnonzero(np.any(c[F.BASE_COMMAND] != 0.0, axis=1))
+    split = int(moving[0]) if len(moving) else len(c[F.BASE_COMMAND])
+    out = {}
+    for name, part in (("reach", slice(0, split)), ("traverse", slice(split, None))):
+        sub = {k: v[part] for k, v in c.items()}
+        n = len(sub[F.BASE_COMMAND])
+        if n > 1:
+            out[name] = {**_episode_sums(sub, computable), "frames": n, "fell": rec["fell"] and name == "traverse"}
+    out["finished"] = finished
+    return out
+
+
+def mixed_markdown(records: list[dict], labels: dict[str, str]) -> str:
+    """The mixed course per policy: success (the far end reached without a fall), the reach
+    segment's EE tracking, the traverse's tracking and contacts."""
+    by = defaultdict(list)
+    for r in records:
+        if "segments" in r:
+            by[r["driver"]].append(r["segments"])
+    if not by:
+        return ""
+    lines = ["## The mixed course (reach on flat ground, then slopes, stairs and steps)", ""]
+    lines += ["| method | policy | episodes | success | reach E_eep (m) | reach E_eeo (rad) | traverse E_v (m/s) "
+              "| traverse E_yaw (rad/s) | traverse E_eep (m) | traverse E_eeo (rad) | traverse r_c (%) |"]  # fmt: skip
+    lines += ["|" + " --- |" * 11]
+    for driver, segs in sorted(by.items()):
+        reach = pool([s["reach"] for s in segs if "reach" in s])
+        walk = pool([s["traverse"] for s in segs if "traverse" in s])
+        success = float(np.mean([s["finished"] for s in segs]))
+        cells = [
+            _fmt(v)
+            for v in (reach["E_eep"], reach["E_eeo"], walk["E_v"], walk["E_yaw"], walk["E_eep"], walk["E_eeo"], walk["r_c"])
+        ]
+        lines.append(f"| {labels.get(driver, driver)} | {driver} | {len(segs)} | {success:.2f} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
 
 
 def suite_of(meta: dict) -> str:
@@ -469,7 +511,9 @@ def main(argv: list[str] | None = None) -> int:
     out.mkdir(parents=True, exist_ok=True)
     result = tables(records)
     text, rows = paper_markdown(records, reach, labels)
-    (out / "report.md").write_text(markdown(result, problems, args.datasets) + "\n" + text)
+    (out / "report.md").write_text(
+        markdown(result, problems, args.datasets) + "\n" + text + "\n" + mixed_markdown(records, labels)
+    )
     write_csv(result, out)
     write_paper_csv(rows, labels, out)
     plots(result, out)

@@ -83,3 +83,13 @@ def test_the_mixed_course_reaches_then_crosses_every_terrain_type(tmp_path):
     x = frames[F.BASE_POSE][first:, 0]
     assert x[-1] - x[0] > 5 * 8.0 - 1.0  # five tiles of 8 m after the flat one's half
     assert "Mixed course (level 1" in (out / "metrics.md").read_text()
+    # tawbc-report splits the logged episode into the same two segments
+    from tawbc_data.report import main as report_main
+
+    assert report_main([str(out), "--out", str(tmp_path / "rep")]) == 0
+    row = next(
+        line for line in (tmp_path / "rep" / "report.md").read_text().splitlines() if line.startswith("| PL+IK | loco | 1 |")
+    )
+    cells = [c.strip() for c in row.split("|")[1:-1]]
+    assert cells[3] == "1.00" and float(cells[4]) == pytest.approx(mc["reach"]["E_eep"], rel=0.05)
+    assert float(cells[6]) == pytest.approx(mc["traverse"]["E_v"], rel=0.05)

@@ -260,13 +260,14 @@ class B2Z1Env(gym.Env):
 
     # ------------------------------------------------------------------ gym API
     def reset(self, *, seed: int | None = None, options: dict | None = None):
-        """``options={"spawn": (x, y, yaw)}`` places the robot there (the mixed-course protocol);
-        by default it spawns on a random tile's platform with a random heading."""
+        """``options``: ``spawn`` (x, y, yaw) places the robot there, ``base_command`` (v_x,
+        yaw rate) replaces the first drawn command (the mixed-course protocol); by default it
+        spawns on a random tile's platform with a random heading and command."""
         super().reset(seed=seed)
         options = dict(options or {})
-        spawn = options.pop("spawn", None)
+        spawn, first_command = options.pop("spawn", None), options.pop("base_command", None)
         if options:
-            raise ValueError(f"reset options {sorted(options)} are unknown; allowed: spawn")
+            raise ValueError(f"reset options {sorted(options)} are unknown; allowed: spawn, base_command")
         rng = self.np_random
         if self.config.domain_randomization:
             self._apply_physics_params(
@@ -302,6 +303,8 @@ class B2Z1Env(gym.Env):
         self.fcp = FootContactPlane(foot_pos - np.array([0.0, 0.0, R.FOOT_RADIUS]))
         self._base_timer = 0.0
         self.set_base_command(sample_base_command(rng))
+        if first_command is not None:
+            self.set_base_command(BaseCommand(*(float(v) for v in first_command)))
         self._sense()
         self._new_goal()
         self._sense_goal()
