@@ -2,9 +2,11 @@
 
 One policy drives (an expert or a baseline); pi_s (``wbc``) and pi_l (``loco``) label every
 frame it visits, whichever drives. The executed action is the driver's mean plus slowly
-varying exploration noise (an Ornstein-Uhlenbeck process, logged per frame): noise of about
-0.05 rad in the applied targets, with the clean expert means kept as labels, is what made
-behaviour cloning work. Episode i is fully determined by (--seed, i): its terrain, level,
+varying exploration noise (an Ornstein-Uhlenbeck process, logged per frame), the clean
+expert means kept as labels: in a prototype, 0.05 rad of it is what made behaviour cloning
+work; our experts fall far more often at 0.05 rad (5 of 12 twenty-second episodes on flat
+ground for pi_s and on the terrain mix for pi_l, against 1 and 2 of 12 at 0.02 rad and
+without noise; docs/RESULTS.md), so the default is 0.02 rad. Episode i is fully determined by (--seed, i): its terrain, level,
 env seed and noise, so the dataset is the same for any number of workers, and --resume
 after a kill continues exactly where the last committed episode left off.
 """
@@ -45,7 +47,7 @@ LABELLERS = ("wbc", "loco")  # pi_s and pi_l label every frame
 GOAL_SAMPLING = {"wbc": "fcp", "blind-wbc": "fcp", "loco": "arm_config", "blind-loco": "arm_config"}
 STUDENT_GOAL_SAMPLING = "fcp"  # the student is trained and evaluated with FCP goals
 DEFAULT_TERRAIN = {"wbc": "flat", "blind-wbc": "flat", "loco": "mix", "blind-loco": "mix"}
-DEFAULT_NOISE_RAD, DEFAULT_NOISE_TAU = 0.05, 0.5
+DEFAULT_NOISE_RAD, DEFAULT_NOISE_TAU = 0.02, 0.5
 ROBOT_TYPE = "unitree_b2_z1"
 
 

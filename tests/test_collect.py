@@ -26,7 +26,7 @@ def test_frames_hold_the_driver_action_noise_and_both_labels(small_dataset):
     n = fr[F.ACTION_NOISE][: fr.episode_length[0]]
     lag1 = np.corrcoef(n[:-1].ravel(), n[1:].ravel())[0, 1]
     assert lag1 > 0.9
-    assert 0.05 < n.std() < 0.4  # 0.05 rad / action scale 0.25 = 0.2 action units
+    assert 0.02 < n.std() < 0.16  # 0.02 rad / action scale 0.25 = 0.08 action units
     # one done flag per episode, on its last frame
     ends = fr.episode_start + fr.episode_length - 1
     assert np.flatnonzero(fr[F.DONE]).tolist() == ends.tolist()
