@@ -369,43 +369,57 @@ def _fmt(v) -> str:
     return "n/a" if isinstance(v, float) and np.isnan(v) else (f"{v:.3f}" if isinstance(v, float) else str(v))
 
 
-def markdown(result: dict, problems: list[str], sources: list[str]) -> str:
+def by_suite(records: list[dict]) -> dict[str, dict]:
+    """``tables`` of each suite's episodes: {suite: {driver: ...}}."""
+    suites = sorted({r["suite"] for r in records}, key=lambda x: (SUITES.index(x) if x in SUITES else 9, x))
+    return {suite: tables([r for r in records if r["suite"] == suite]) for suite in suites}
+
+
+def markdown(result: dict[str, dict], problems: list[str], sources: list[str]) -> str:
+    """The summary per policy and the per-cell table, per suite (``by_suite``'s result)."""
     lines = ["# tawbc-report", "", "Datasets: " + ", ".join(f"`{s}`" for s in sources), ""]
     if problems:
         lines += ["Problems:", *[f"- {p}" for p in problems], ""]
-    types = [t for t in TERRAIN_TYPES if any(t in d["l_ter"] for d in result.values())]
-    lines += ["## Summary per policy (Table II layout: tracking, contacts, posture, traversal)", ""]
-    head = "| policy | episodes | success | E_v (m/s) | E_yaw (rad/s) | E_eep (m) | E_eeo (rad) | r_c (%) | pitch range (rad) | "
+    drivers = [d for suite in result.values() for d in suite.values()]
+    types = [t for t in TERRAIN_TYPES if any(t in d["l_ter"] for d in drivers)]
+    lines += ["## Summary per policy and suite (tracking, contacts, posture, traversal)", ""]
+    head = "| policy | suite | episodes | success | E_v (m/s) | E_yaw (rad/s) | E_eep (m) | E_eeo (rad) | r_c (%) "
+    head += "| pitch range (rad) | "
     lines += [head + " | ".join(f"l_ter {t}" for t in types) + " |"]
-    lines += ["|" + " --- |" * (9 + len(types))]
-    for driver, d in sorted(result.items()):
-        a = d["all"]
-        lines.append(f"| {driver} | {a['episodes']} | " + " | ".join(_fmt(a[k]) for k in COLUMNS) + " | "
-                     + " | ".join(str(d["l_ter"].get(t, "")) for t in types) + " |")  # fmt: skip
+    lines += ["|" + " --- |" * (10 + len(types))]
+    for suite, tabs in result.items():
+        for driver, d in sorted(tabs.items()):
+            a = d["all"]
+            lines.append(f"| {driver} | {suite} | {a['episodes']} | " + " | ".join(_fmt(a[k]) for k in COLUMNS) + " | "
+                         + " | ".join(str(d["l_ter"].get(t, "")) for t in types) + " |")  # fmt: skip
     lines += ["", "## Per terrain type and level", ""]
-    lines += ["| policy | terrain | level | episodes | " + " | ".join(COLUMNS) + " |", "|" + " --- |" * (4 + len(COLUMNS))]
-    for driver, d in sorted(result.items()):
-        for t, levels in d["cells"].items():
-            for lv, m in levels.items():
-                lines.append(f"| {driver} | {t} | {lv} | {m['episodes']} | " + " | ".join(_fmt(m[k]) for k in COLUMNS) + " |")
+    lines += ["| policy | suite | terrain | level | episodes | " + " | ".join(COLUMNS) + " |"]
+    lines += ["|" + " --- |" * (5 + len(COLUMNS))]
+    for suite, tabs in result.items():
+        for driver, d in sorted(tabs.items()):
+            for t, levels in d["cells"].items():
+                for lv, m in levels.items():
+                    cells = " | ".join(_fmt(m[k]) for k in COLUMNS)
+                    lines.append(f"| {driver} | {suite} | {t} | {lv} | {m['episodes']} | {cells} |")
     return "\n".join(lines) + "\n"
 
 
-def write_csv(result: dict, out: Path) -> None:
+def write_csv(result: dict[str, dict], out: Path) -> None:
     with open(out / "table.csv", "w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(["policy", "episodes", *COLUMNS, *(f"l_ter_{t}" for t in TERRAIN_TYPES)])
-        for driver, d in sorted(result.items()):
-            w.writerow(
-                [driver, d["all"]["episodes"], *(d["all"][k] for k in COLUMNS), *(d["l_ter"].get(t, "") for t in TERRAIN_TYPES)]
-            )
+        w.writerow(["policy", "suite", "episodes", *COLUMNS, *(f"l_ter_{t}" for t in TERRAIN_TYPES)])
+        for suite, tabs in result.items():
+            for driver, d in sorted(tabs.items()):
+                a, l_ter = d["all"], d["l_ter"]
+                w.writerow([driver, suite, a["episodes"], *(a[k] for k in COLUMNS), *(l_ter.get(t, "") for t in TERRAIN_TYPES)])
     with open(out / "cells.csv", "w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(["policy", "terrain", "level", "episodes", "frames", *COLUMNS])
-        for driver, d in sorted(result.items()):
-            for t, levels in d["cells"].items():
-                for lv, m in levels.items():
-                    w.writerow([driver, t, lv, m["episodes"], m["frames"], *(m[k] for k in COLUMNS)])
+        w.writerow(["policy", "suite", "terrain", "level", "episodes", "frames", *COLUMNS])
+        for suite, tabs in result.items():
+            for driver, d in sorted(tabs.items()):
+                for t, levels in d["cells"].items():
+                    for lv, m in levels.items():
+                        w.writerow([driver, suite, t, lv, m["episodes"], m["frames"], *(m[k] for k in COLUMNS)])
 
 
 def _legend(ax) -> None:
@@ -512,9 +526,9 @@ def main(argv: list[str] | None = None) -> int:
     result = tables(records)
     text, rows = paper_markdown(records, reach, labels)
     (out / "report.md").write_text(
-        markdown(result, problems, args.datasets) + "\n" + text + "\n" + mixed_markdown(records, labels)
+        markdown(by_suite(records), problems, args.datasets) + "\n" + text + "\n" + mixed_markdown(records, labels)
     )
-    write_csv(result, out)
+    write_csv(by_suite(records), out)
     write_paper_csv(rows, labels, out)
     plots(result, out)
     pitch_plot(records, out)

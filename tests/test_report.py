@@ -38,7 +38,7 @@ def test_report_numbers_equal_direct_computation(small_dataset, tmp_path):
     assert main([str(small_dataset), "--out", str(tmp_path / "rep")]) == 0
     for name in ("report.md", "table.csv", "cells.csv", "success_vs_level.png", "tracking_errors.png", "base_pitch.png"):
         assert (tmp_path / "rep" / name).exists(), name
-    assert "| wbc | 3 |" in (tmp_path / "rep" / "report.md").read_text()
+    assert "| wbc | complex | 3 |" in (tmp_path / "rep" / "report.md").read_text()
 
 
 def test_a_missing_feature_is_named_and_the_other_metrics_still_computed(small_dataset, tmp_path, capsys):
@@ -53,7 +53,7 @@ def test_a_missing_feature_is_named_and_the_other_metrics_still_computed(small_d
     err = capsys.readouterr().err
     assert "E_eep not computed: feature(s) state.ee_pose missing" in err
     text = (tmp_path / "rep" / "report.md").read_text()
-    assert "E_eeo not computed" in text and "| wbc | 3 |" in text
+    assert "E_eeo not computed" in text and "| wbc | complex | 3 |" in text
 
 
 def test_no_dataset_is_one_clear_error(tmp_path, capsys):
