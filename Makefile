@@ -5,7 +5,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 
-.PHONY: setup run test test-fast bench lint clean
+.PHONY: setup run reproduce test test-fast bench lint clean
 
 setup: $(STAMP)
 
@@ -22,6 +22,10 @@ $(STAMP): pyproject.toml tests/requirements/lerobot-nodeps.txt tests/requirement
 # the main job at the small embedded default scale
 run: $(STAMP)
 	$(VENV)/bin/tawbc-run
+
+# the paper's experiments (Tables II and III) at the default reproduction scale
+reproduce: $(STAMP)
+	$(VENV)/bin/tawbc-reproduce --out runs/paper
 
 # the whole suite, slow end-to-end tests included
 test: $(STAMP)
