@@ -21,7 +21,6 @@ from tawbc_data.dataset.meta import atomic_write_json
 from tawbc_data.sim.terrain import TERRAIN_TYPES
 
 DAGGER_DIR = "dagger"
-ONNX_FILE = "student.onnx"
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -88,7 +87,7 @@ def main(argv: list[str] | None = None) -> int:
 
 def run_distill(args, student_cfg: StudentConfig, train_cfg: TrainConfig, eval_levels: list[int]) -> Run:
     from distill.data import DistillData
-    from distill.policy import load_student
+    from distill.policy import ONNX_FILE, load_student
 
     out = Path(args.out)
     datasets = [str(Path(d)) for d in args.dataset]

@@ -20,6 +20,7 @@ from tawbc_data.experts.protocol import check_batch
 
 RUN_FILE = "run.json"
 MODEL_FILE = "model.safetensors"
+ONNX_FILE = "student.onnx"  # the best round, exported at the end of each tawbc-distill call
 
 
 class RunDirError(Exception):
@@ -70,30 +71,49 @@ def load_student(run_dir: str | Path, weights: str | Path | None = None) -> Stud
 class StudentPolicy:
     """The student behind the Policy protocol. Its only memory is the history of observed
     o^p (h_t = the 10 previous frames; at an episode's start, the first frame repeated, as
-    the training data pads it). It ignores the privileged state."""
+    the training data pads it). It ignores the privileged state.
 
-    def __init__(self, student: Student, name: str = "student"):
+    With ``onnx_path`` (a run's exported ``student.onnx``) it runs the exported graph in
+    onnxruntime instead of eager PyTorch: the same outputs within 1e-5 (tested), about 6 x
+    less time per step at batch 1 (benchmarks/inference.py)."""
+
+    def __init__(self, student: Student, name: str = "student", onnx_path: str | Path | None = None):
         self.student, self.name = student, name
         # Batch-1 inference gains nothing from intra-op threads, and two collection workers
         # with two spinning OpenMP threads each on two cores ran 10x slower (measured).
         # Training (distill.train.fit) sets its own thread count again.
         torch.set_num_threads(1)
+        self._session = None
+        if onnx_path is not None:
+            import onnxruntime as ort
+
+            opts = ort.SessionOptions()
+            opts.intra_op_num_threads, opts.inter_op_num_threads = 1, 1
+            self._session = ort.InferenceSession(str(onnx_path), opts, providers=["CPUExecutionProvider"])
         self.reset()
 
     @classmethod
     def from_run_dir(cls, run_dir: str | Path) -> StudentPolicy:
-        return cls(load_student(run_dir), name=Path(run_dir).name)
+        """The run's policy; its ONNX export when that is at least as new as the weights."""
+        run_dir = Path(run_dir)
+        student = load_student(run_dir)
+        onnx = run_dir / ONNX_FILE
+        fresh = onnx.is_file() and onnx.stat().st_mtime_ns >= (run_dir / MODEL_FILE).stat().st_mtime_ns
+        return cls(student, name=run_dir.name, onnx_path=onnx if fresh else None)
 
     def reset(self, batch: int = 1) -> None:
         self.batch, self._history = batch, None
 
     def act(self, obs: Mapping[str, np.ndarray], priv: Sequence[Mapping]) -> tuple[np.ndarray, np.ndarray]:
         check_batch(obs, priv, self.batch)
-        proprio = torch.as_tensor(np.asarray(obs["proprio"], dtype=np.float32))
-        extero = torch.as_tensor(np.asarray(obs["extero"], dtype=np.float32).reshape(self.batch, -1))
+        proprio = np.asarray(obs["proprio"], dtype=np.float32).reshape(self.batch, -1)
+        extero = np.asarray(obs["extero"], dtype=np.float32).reshape(self.batch, -1)
         if self._history is None:
-            self._history = proprio[:, None, :].repeat(1, self.student.cfg.history, 1)
-        with torch.inference_mode():
-            mean, std = self.student(proprio, extero, self._history)
-        self._history = torch.cat([self._history[:, 1:], proprio[:, None, :]], dim=1)
-        return mean.numpy().astype(np.float64), std.numpy().astype(np.float64)
+            self._history = np.repeat(proprio[:, None, :], self.student.cfg.history, axis=1)
+        if self._session is not None:
+            mean, std = self._session.run(["mean", "std"], {"proprio": proprio, "extero": extero, "history": self._history})
+        else:
+            with torch.inference_mode():
+                mean, std = (t.numpy() for t in self.student(*map(torch.from_numpy, (proprio, extero, self._history))))
+        self._history = np.concatenate([self._history[:, 1:], proprio[:, None, :]], axis=1)
+        return mean.astype(np.float64), std.astype(np.float64)

@@ -132,9 +132,11 @@ def collect_stage(out: Path, scale: Scale, workers: int, seed: int) -> None:
 
 
 def distill_stage(out: Path, scale: Scale, workers: int, seed: int) -> None:
+    from distill.policy import ONNX_FILE
+
     for name, (options, sources) in STUDENTS.items():
         run = out / "students" / name
-        if (run / "student.onnx").exists():
+        if (run / ONNX_FILE).exists():  # exported last: the run is complete
             continue
         _stage(f"distill {name}")
         cmd = [*_tool("distill.cli"), *options, "--out", str(run), "--seed", str(seed)]

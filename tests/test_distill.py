@@ -122,6 +122,27 @@ def test_the_policy_keeps_the_observed_history(small_dataset):
     assert std.shape == (1, 12)
 
 
+def test_a_run_dir_policy_runs_its_onnx_export_with_the_same_actions(small_dataset, tmp_path):
+    student, _, _ = _tiny_student_and_data(small_dataset)
+    run = tmp_path / "run"
+    save_student(student, run / "model.safetensors")
+    (run / "run.json").write_text(json.dumps({"student": student.cfg.as_json()}))
+    assert StudentPolicy.from_run_dir(run)._session is None  # no export: eager PyTorch
+    export_onnx(load_student(run), run / "student.onnx")
+    fast, eager = StudentPolicy.from_run_dir(run), StudentPolicy(load_student(run))
+    assert fast._session is not None
+    frames = load(small_dataset)
+    for policy in (fast, eager):
+        policy.reset(1)
+    for i in range(12):
+        obs = {"proprio": frames[F.OBS_STATE][i : i + 1], "extero": frames[F.OBS_EXTERO][i : i + 1]}
+        (m1, s1), (m2, s2) = fast.act(obs, [{}]), eager.act(obs, [{}])
+        np.testing.assert_allclose(m1, m2, atol=1e-5)
+        np.testing.assert_allclose(s1, s2, atol=1e-5)
+    save_student(student, run / "model.safetensors")  # weights newer than the export: eager again
+    assert StudentPolicy.from_run_dir(run)._session is None
+
+
 def test_onnx_export_matches_pytorch(small_dataset, tmp_path):
     import onnxruntime as ort
 
