@@ -18,6 +18,7 @@ from distill.networks import TERRAIN_ENCODERS, Student, StudentConfig
 from distill.train import Run, TrainConfig, evaluate_student, fit, log
 from tawbc_data.dataset import DatasetError
 from tawbc_data.dataset.meta import atomic_write_json
+from tawbc_data.sim.commands import GOAL_MODES
 from tawbc_data.sim.terrain import TERRAIN_TYPES
 
 DAGGER_DIR = "dagger"
@@ -45,6 +46,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--episode-seconds", type=float, default=20.0, help="length of DAgger episodes")
     p.add_argument("--beta", type=float, default=0.5, help="expert share of the first DAgger round (default 0.5)")
     p.add_argument("--beta-decay", type=float, default=0.5, help="beta of round r = beta * decay^(r-1)")
+    p.add_argument(
+        "--goal-sampling",
+        default="fcp",
+        choices=GOAL_MODES,
+        help="EE goal sampler of the DAgger rounds: fcp (ours) or base (ablation d, as its data)",
+    )
     p.add_argument("--workers", type=int, default=1, help="local processes for DAgger rollouts")
     p.add_argument("--ray", nargs="?", const="", default=None, metavar="ADDRESS", help="DAgger rollouts on Ray")
     p.add_argument("--eval-episodes", type=int, default=2, help="held-out episodes per terrain type and level, each round")
@@ -182,6 +189,7 @@ def _collect_round(args, run: Run, r: int, beta: float, dagger: Path) -> None:
         levels=(0, 9),
         seed=args.seed + 7919 * r,
         episode_length_s=args.episode_seconds,
+        goal_sampling=args.goal_sampling,
         beta=beta,
     )
     log(f"round {r}: {todo} DAgger episodes, beta {beta:.3f}")

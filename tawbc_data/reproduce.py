@@ -41,7 +41,7 @@ STUDENTS = {
     "ablation-a": (["--terrain-encoder", "none"], ("wbc", "loco")),
     "ablation-b": (["--terrain-encoder", "grid"], ("wbc-grid", "loco-grid")),
     "ablation-c": (["--terrain-encoder", "flat"], ("wbc", "loco")),
-    "ablation-d": ([], ("wbc-base-goals", "loco")),
+    "ablation-d": (["--goal-sampling", "base"], ("wbc-base-goals", "loco")),  # DAgger rounds too
     "ablation-e": (["--labels", "wbc"], ("wbc", "loco")),
 }
 # dataset -> (expert, terrain, extra tawbc-collect options)

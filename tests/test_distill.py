@@ -228,7 +228,10 @@ def test_a_grid_student_trains_on_grid_data_and_is_given_the_grid(small_dataset,
 
     run = tmp_path / "run"
     args = ["--dataset", str(grid), "--out", str(run), "--terrain-encoder", "grid", "--epochs", "1", "--eval-episodes", "0"]
-    assert distill_main(args) == 0
+    args += ["--dagger-rounds", "1", "--episodes-per-round", "1", "--episode-seconds", "1", "--round-epochs", "1"]
+    assert distill_main([*args, "--goal-sampling", "base"]) == 0  # ablations b and d together
+    dagger = json.loads((run / "dagger" / "meta" / "tawbc.json").read_text())["env_config"]
+    assert dagger["exteroception"] == "grid" and dagger["goal_sampling"] == "base"  # the DAgger round's envs too
     assert policy_exteroception(str(run)) == "grid" and policy_exteroception("loco") == "rings"
     config = CollectConfig(driver=str(run), **SMALL_RUN)
     assert config.exteroception == "grid"  # the driver decides
