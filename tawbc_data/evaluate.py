@@ -87,9 +87,12 @@ class EpisodeLog:
     foot_force: list = field(default_factory=list)
     foot_vel: list = field(default_factory=list)
     pitch: list = field(default_factory=list)
+    base_pos: list = field(default_factory=list)
     fell: bool = False
+    stopped: bool = False  # ended by run_episode's ``stop`` condition
 
     def record(self, info: dict, prev_feet: np.ndarray) -> None:
+        self.base_pos.append(info["base_pos"])
         self.base_quat.append(info["base_quat"])
         self.lin_vel.append(info["base_lin_vel"])
         self.ang_vel.append(info["base_ang_vel"])
@@ -103,14 +106,37 @@ class EpisodeLog:
         self.pitch.append(rpy_from_mat(mat_from_quat(info["base_quat"]))[1])
 
 
-def run_episode(env: B2Z1Env, policy, seed: int, live=None, index: int = 0, writer=None, extra: dict | None = None) -> EpisodeLog:
+def run_episode(
+    env: B2Z1Env,
+    policy,
+    seed: int,
+    live=None,
+    index: int = 0,
+    writer=None,
+    extra: dict | None = None,
+    *,
+    reset_options: dict | None = None,
+    operator=None,
+    stop=None,
+    max_steps: int | None = None,
+    task: str | None = None,
+) -> EpisodeLog:
     """One evaluation episode; with ``live`` (a viz.live.LiveStream) its scene is streamed, with
-    ``writer`` (a DatasetWriter of ``log_features``) it is logged, ``extra`` joining its metadata."""
-    obs, info = env.reset(seed=seed)
+    ``writer`` (a DatasetWriter of ``log_features``) it is logged, ``extra`` joining its metadata.
+
+    Scripted protocols (the mixed course): ``reset_options`` go to ``env.reset``;
+    ``operator(t, info)`` runs before each step (it may set the base command, seen in the next
+    observation as any command change); ``stop(info)`` ends the episode after a step (then the
+    metadata says ``finished``: stopped without a fall); ``max_steps`` ends it early."""
+    obs, info = env.reset(seed=seed, options=reset_options)
     policy.reset(1)
     log = EpisodeLog()
-    buf = EpisodeBuffer(log_features(env.config.exteroception), env.max_steps) if live is not None or writer is not None else None
-    while True:
+    capacity = min(max_steps or env.max_steps, env.max_steps)
+    logging = live is not None or writer is not None
+    buf = EpisodeBuffer(log_features(env.config.exteroception), capacity) if logging else None
+    for t in range(capacity):
+        if operator is not None:
+            operator(t, info)
         mean, _ = policy.act(batch_obs([obs]), [info])
         prev_feet = info["foot_pos"]
         state = observed_state(obs, info, env) if buf is not None else None
@@ -118,16 +144,20 @@ def run_episode(env: B2Z1Env, policy, seed: int, live=None, index: int = 0, writ
         log.record(info, prev_feet)
         if buf is not None:
             buf.add({**state, F.REWARD: reward})
-        if terminated or truncated:
-            log.fell = bool(info["fall"] or info["numerical_instability"])
-            if buf is not None:
-                meta = {**episode_meta(env, seed, policy.name, log.fell), **(extra or {})}
-                columns = buf.columns()
-                if writer is not None:
-                    writer.append_episode(columns, task_name(policy.name, env.config.terrain, env.config.level), meta)
-                if live is not None:
-                    live.send(index, columns, meta)
-            return log
+        log.stopped = stop is not None and bool(stop(info))
+        if terminated or truncated or log.stopped:
+            break
+    log.fell = bool(info["fall"] or info["numerical_instability"])
+    if buf is not None:
+        meta = {**episode_meta(env, seed, policy.name, log.fell), **(extra or {})}
+        if stop is not None:
+            meta["finished"] = log.stopped and not log.fell
+        columns = buf.columns()
+        if writer is not None:
+            writer.append_episode(columns, task or task_name(policy.name, env.config.terrain, env.config.level), meta)
+        if live is not None:
+            live.send(index, columns, meta)
+    return log
 
 
 def cell_metrics(logs: list[EpisodeLog]) -> dict[str, float]:
@@ -252,9 +282,9 @@ STEER_YAW_GAIN, STEER_Y_GAIN, STEER_MAX = 1.5, 0.5, 0.5  # the scripted operator
 
 
 def _sub_log(log: EpisodeLog, start: int, stop: int) -> EpisodeLog:
-    out = EpisodeLog(fell=log.fell)
+    out = EpisodeLog(fell=log.fell, stopped=log.stopped)
     for f in dataclasses.fields(EpisodeLog):
-        if f.name != "fell":
+        if f.type == "list":
             setattr(out, f.name, getattr(log, f.name)[start:stop])
     return out
 
@@ -282,39 +312,33 @@ def mixed_course(policy_name: str, episodes: int, seed: int, level: int, writer=
     end_x = row[-1].centre[0] + TILE_SIZE / 2
     reach_steps = round(MIXED_REACH_GOALS * EE_GOAL_INTERVAL / CONTROL_DT)
     max_steps = reach_steps + round(1.5 * (end_x - start_x) / MIXED_SPEED / CONTROL_DT)
+
+    def operator(t: int, info: dict) -> None:
+        if t >= reach_steps:  # forward, heading back to the row's centre line
+            yaw_ref = -np.clip(STEER_Y_GAIN * (info["base_pos"][1] - y_row), -0.3, 0.3)
+            err = np.angle(np.exp(1j * (yaw_from_quat(info["base_quat"]) - yaw_ref)))
+            env.set_base_command(BaseCommand(MIXED_SPEED, float(np.clip(-STEER_YAW_GAIN * err, -STEER_MAX, STEER_MAX))))
+
     reach_logs, walk_logs, done, progress = [], [], [], []
     for i in range(episodes):
-        obs, info = env.reset(seed=seed + i, options={"spawn": (start_x, y_row, 0.0), "base_command": (0.0, 0.0)})
-        policy.reset(1)
-        log = EpisodeLog()
-        buf = EpisodeBuffer(log_features(config.exteroception), max_steps) if writer is not None else None
-        finished = False
-        for t in range(max_steps):
-            if t >= reach_steps:  # the operator: forward, heading back to the row's line
-                yaw_ref = -np.clip(STEER_Y_GAIN * (info["base_pos"][1] - y_row), -0.3, 0.3)
-                err = np.angle(np.exp(1j * (yaw_from_quat(info["base_quat"]) - yaw_ref)))
-                # seen in the next observation, as any command change
-                env.set_base_command(BaseCommand(MIXED_SPEED, float(np.clip(-STEER_YAW_GAIN * err, -STEER_MAX, STEER_MAX))))
-            mean, _ = policy.act(batch_obs([obs]), [info])
-            prev_feet = info["foot_pos"]
-            state = observed_state(obs, info, env) if buf is not None else None
-            obs, reward, terminated, _, info = env.step(mean[0])
-            log.record(info, prev_feet)
-            if buf is not None:
-                buf.add({**state, F.REWARD: reward})
-            finished = info["base_pos"][0] >= end_x
-            if terminated or finished:
-                break
-        log.fell = bool(info["fall"] or info["numerical_instability"])
+        log = run_episode(
+            env,
+            policy,
+            seed + i,
+            writer=writer,
+            extra={"suite": "mixed"},
+            reset_options={"spawn": (start_x, y_row, 0.0), "base_command": (0.0, 0.0)},
+            operator=operator,
+            stop=lambda info: info["base_pos"][0] >= end_x,
+            max_steps=max_steps,
+            task=task_name(policy.name, "the mixed course", level),
+        )
         n = len(log.pitch)
         reach_logs.append(_sub_log(log, 0, min(n, reach_steps)))
         if n > reach_steps:
             walk_logs.append(_sub_log(log, reach_steps, n))
-        done.append(finished and not log.fell)
-        progress.append(float(np.clip((info["base_pos"][0] - start_x) / (end_x - start_x), 0.0, 1.0)))
-        if writer is not None:
-            meta = {**episode_meta(env, seed + i, policy.name, log.fell), "suite": "mixed", "finished": bool(done[-1])}
-            writer.append_episode(buf.columns(), task_name(policy.name, "the mixed course", level), meta)
+        done.append(log.stopped and not log.fell)
+        progress.append(float(np.clip((log.base_pos[-1][0] - start_x) / (end_x - start_x), 0.0, 1.0)))
         print(f"mixed course {i + 1}/{episodes}: {'done' if done[-1] else 'fell' if log.fell else 'too slow'}, "
               f"{progress[-1]:.0%} of the way", flush=True)  # fmt: skip
     return {
