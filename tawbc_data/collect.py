@@ -34,7 +34,7 @@ from tawbc_data.dataset.episode import EpisodeBuffer
 from tawbc_data.dataset.meta import DatasetError
 from tawbc_data.experts import POLICY_NAMES, is_policy_spec, load_policy, make_policy, policy_exteroception
 from tawbc_data.experts.protocol import batch_obs
-from tawbc_data.sim.commands import GOAL_MODES
+from tawbc_data.sim.commands import GOAL_MODES, STANDING_SHARE
 from tawbc_data.sim.env import B2Z1Env, EnvConfig
 from tawbc_data.sim.mjcf import CONTROL_DT, mjcf_hash
 from tawbc_data.sim.observation import EXTERO_MODES
@@ -64,6 +64,7 @@ class CollectConfig:
     noise_tau: float = DEFAULT_NOISE_TAU  # s, its correlation time
     exteroception: str | None = None  # None: what the driver reads (the foot rings; a grid student the grid)
     goal_sampling: str | None = None  # None: the driver's (GOAL_SAMPLING); "base" for ablation d
+    standing_share: float = STANDING_SHARE  # of the base commands: standing (more standing reach data when higher)
     beta: float = 0.0  # DAgger: per step, the gated expert's mean replaces the driver's with this probability
 
     def __post_init__(self):
@@ -102,6 +103,7 @@ class CollectConfig:
             goal_sampling=self.goal_sampling,
             episode_length_s=self.episode_length_s,
             exteroception=self.exteroception,
+            standing_share=self.standing_share,
         )
 
     @property
@@ -373,6 +375,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--goal-sampling", choices=GOAL_MODES, help="EE goal sampler: fcp, base (ablation d) or arm_config; default: the driver's"
     )
+    p.add_argument(
+        "--standing-share",
+        type=float,
+        default=STANDING_SHARE,
+        help="share of the base commands that stand still (default %(default)s, the evaluation's); "
+        "higher collects more standing reach data",
+    )
     p.add_argument("--workers", type=int, default=1, help="local processes simulating episodes (default 1)")
     p.add_argument(
         "--ray", nargs="?", const="", default=None, metavar="ADDRESS", help="run on Ray: a local cluster on loopback, or ADDRESS"
@@ -410,6 +419,7 @@ def config_from_args(args: argparse.Namespace) -> CollectConfig:
         noise_tau=tau,
         exteroception=args.exteroception,
         goal_sampling=args.goal_sampling,
+        standing_share=args.standing_share,
     )
 
 

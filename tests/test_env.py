@@ -186,11 +186,25 @@ def test_episode_length_truncates():
         ({"episode_length_s": -1.0}, "episode_length_s -1.0 is out of range"),
         ({"exteroception": "camera"}, "exteroception 'camera' is unknown; allowed: rings, grid"),
         ({"domain_randomization": "yes"}, "domain_randomization 'yes' is invalid"),
+        ({"standing_share": 1.5}, "standing_share 1.5 is out of range; allowed: 0.0 to 1.0"),
     ],
 )
 def test_bad_options_raise_one_clear_error(options, message):
     with pytest.raises(ValueError, match=message):
         gym.make("tawbc/B2Z1-v0", **options)
+
+
+@pytest.mark.parametrize("share", [0.0, 1.0])
+def test_standing_share_sets_the_base_commands_drawn(share):
+    env = B2Z1Env(terrain="flat", base_command_interval_s=0.04, standing_share=share, domain_randomization=False)
+    standing = []
+    for seed in range(3):
+        _, info = env.reset(seed=seed)
+        standing.append(not np.any(info["base_command"]))
+        for _ in range(6):  # a new command every other step
+            *_, info = env.step(np.zeros(12))
+            standing.append(not np.any(info["base_command"]))
+    assert all(standing) if share == 1.0 else not any(standing)
 
 
 def test_bad_actions_raise_before_the_simulator(flat_env):

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from tawbc_data.experts.trot import BodyPosture, Trot
+from tawbc_data.experts.trot import BodyPosture, Trot, TrotParams
 from tawbc_data.sim import robot as R
 from tawbc_data.sim.commands import BaseCommand
 from tawbc_data.sim.env import B2Z1Env, EnvConfig
@@ -45,3 +45,25 @@ def test_climbs_and_descends_low_stairs():
     for terrain in ("stairs_up", "stairs_down"):
         fell, e_v, _ = _walk(terrain, 3, (0.4, 0.0), seed=0)
         assert not fell and e_v < 0.15, (terrain, e_v)
+
+
+@pytest.mark.parametrize(("params", "smooth"), [(TrotParams(), True), (TrotParams(posture_step=1e9, posture_step_angle=1e9), False)])
+def test_a_posture_jump_is_approached_without_launching_the_body(params, smooth):
+    """Standing low and pitched nose-down, then told to stand tall and level at once (what a
+    whole-body posture does when a new EE goal starts at the arm): the base rises back to its
+    height without being thrown up. Without the step limit the stance legs kick it off the
+    ground and it comes down in a heap."""
+    env = B2Z1Env(EnvConfig(terrain="flat", level=0, base_command_interval_s=3600.0, domain_randomization=False))
+    obs, info = env.reset(seed=0)
+    env.set_base_command(BaseCommand(0.0, 0.0))
+    trot = Trot(env.course, params)
+    low = BodyPosture(height=BodyPosture().height - 0.15, pitch=0.3)
+    v_up = 0.0
+    for t in range(150):
+        posture = low if t < 100 else BodyPosture()
+        q = obs["proprio"][PROPRIO_SLICES["q"]][:12].astype(np.float64)
+        target = trot.targets(info, np.zeros(2), info["gait_phase"], posture, q)
+        obs, _, _, _, info = env.step((target - R.DEFAULT_LEG_Q) / env.config.action_scale)
+        v_up = max(v_up, info["base_lin_vel"][2]) if t >= 100 else v_up
+    tall = abs(env.base_pos[2] - BodyPosture().height) < 0.03
+    assert (tall and v_up < 0.8) == smooth, (env.base_pos[2], v_up)

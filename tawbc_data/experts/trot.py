@@ -68,6 +68,8 @@ class TrotParams:
     path_samples: int = 8  # terrain samples along a swing path for its apex
     restep: float = 0.08  # m: standing, a foot this far from its nominal place makes the legs step in place
     set_down_under_foot: bool = True  # the last third of a swing aims at the ground under the foot itself
+    posture_step: float = 0.02  # m: the desired base height stays this close to the actual one
+    posture_step_angle: float = 0.08  # rad: the desired roll and pitch stay this close to the actual ones
 
 
 @dataclass
@@ -134,6 +136,7 @@ _REF_GAIN, _YAW_GAIN, _YAW_DAMP, _VEL_DAMP = _P["ref_gain"], _P["yaw_gain"], _P[
 _XY_SLACK, _YAW_SLACK, _REACH_DOWN, _EDGE = _P["xy_slack"], _P["yaw_slack"], _P["reach_down"], _P["edge_margin"]
 _TERRAIN_PITCH, _SAMPLES, _RESTEP, _UNDER = _P["terrain_pitch"], _P["path_samples"], _P["restep"], _P["set_down_under_foot"]
 _ORDERED_SHIFTS = np.ascontiguousarray(EDGE_SHIFTS[EDGE_ORDER])
+_POSTURE_STEP, _POSTURE_STEP_ANGLE = _P["posture_step"], _P["posture_step_angle"]
 _TOTAL_MASS = R.total_mass()
 
 
@@ -221,10 +224,17 @@ def _trot_step(base_pos, base_quat, vel_w, ang_vel_b, feet_w, contact, payload, 
     des_yaw = yaw + command[1] * p[_LEAD] + p[_YAW_GAIN] * yaw_err - p[_YAW_DAMP] * (yaw_rate - command[1])
     normal, offset = fit_plane(touchdown)
     ground_z = -(offset + normal[0] * lead[0] + normal[1] * lead[1]) / normal[2]
-    des_pos = np.array([lead[0], lead[1], ground_z + posture[0]])
+    # a new posture is approached, not jumped to: a jump of the stance targets launches the body
+    des_z = min(max(ground_z + posture[0], base_pos[2] - p[_POSTURE_STEP]), base_pos[2] + p[_POSTURE_STEP])
+    des_pos = np.array([lead[0], lead[1], des_z])
     c, s = np.cos(des_yaw), np.sin(des_yaw)
     slope_fwd = -(normal[0] * c + normal[1] * s) / normal[2]
-    des_rot = mat_from_rpy(posture[2], posture[1] - p[_TERRAIN_PITCH] * np.arctan(slope_fwd), des_yaw)
+    roll = np.arctan2(base_rot[2, 1], base_rot[2, 2])
+    pitch = np.arcsin(min(max(-base_rot[2, 0], -1.0), 1.0))
+    step = p[_POSTURE_STEP_ANGLE]
+    des_roll = min(max(posture[2], roll - step), roll + step)
+    des_pitch = min(max(posture[1] - p[_TERRAIN_PITCH] * np.arctan(slope_fwd), pitch - step), pitch + step)
+    des_rot = mat_from_rpy(des_roll, des_pitch, des_yaw)
 
     # foot targets in the world
     targets_w = feet_w.copy()

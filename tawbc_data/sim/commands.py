@@ -73,8 +73,9 @@ class BaseCommand:
         return np.array([self.v_x, self.yaw_rate])
 
 
-def sample_base_command(rng: np.random.Generator) -> BaseCommand:
-    if rng.random() < STANDING_SHARE:
+def sample_base_command(rng: np.random.Generator, standing_share: float = STANDING_SHARE) -> BaseCommand:
+    """Standing with probability ``standing_share``, else v_x and yaw rate uniform in their ranges."""
+    if rng.random() < standing_share:
         return BaseCommand()
     return BaseCommand(float(rng.uniform(*V_X_RANGE)), float(rng.uniform(*YAW_RATE_RANGE)))
 

@@ -31,6 +31,7 @@ from tawbc_data.sim.commands import (
     BASE_COMMAND_INTERVAL,
     EE_GOAL_INTERVAL,
     GOAL_MODES,
+    STANDING_SHARE,
     BaseCommand,
     EEGoal,
     EEGoalSampler,
@@ -73,6 +74,7 @@ class EnvConfig:
     exteroception: str = "rings"  # "rings" (foot-centric) or "grid" (base-centric, ablation b)
     action_scale: float = 0.25
     base_command_interval_s: float = BASE_COMMAND_INTERVAL
+    standing_share: float = STANDING_SHARE  # of the base commands drawn: stand still (the rest walk)
     ee_goal_interval_s: float = EE_GOAL_INTERVAL
 
     def __post_init__(self):
@@ -94,6 +96,7 @@ class EnvConfig:
             ("action_scale", 0.01, 2.0),
             ("base_command_interval_s", CONTROL_DT, 3600.0),
             ("ee_goal_interval_s", CONTROL_DT, 3600.0),
+            ("standing_share", 0.0, 1.0),
         ):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not lo <= value <= hi:
@@ -302,7 +305,7 @@ class B2Z1Env(gym.Env):
         self._foot_prev = foot_pos.copy()
         self.fcp = FootContactPlane(foot_pos - np.array([0.0, 0.0, R.FOOT_RADIUS]))
         self._base_timer = 0.0
-        self.set_base_command(sample_base_command(rng))
+        self.set_base_command(sample_base_command(rng, self.config.standing_share))
         if first_command is not None:
             self.set_base_command(BaseCommand(*(float(v) for v in first_command)))
         self._sense()
@@ -358,7 +361,7 @@ class B2Z1Env(gym.Env):
         self._base_timer += CONTROL_DT
         if self._base_timer >= self.config.base_command_interval_s - 1e-9:
             self._base_timer = 0.0
-            self.set_base_command(sample_base_command(self.np_random))
+            self.set_base_command(sample_base_command(self.np_random, self.config.standing_share))
         self._sense()
         self.goal.advance(CONTROL_DT)
         if self.goal.done:
