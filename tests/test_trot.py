@@ -47,7 +47,10 @@ def test_climbs_and_descends_low_stairs():
         assert not fell and e_v < 0.15, (terrain, e_v)
 
 
-@pytest.mark.parametrize(("params", "smooth"), [(TrotParams(), True), (TrotParams(posture_step=1e9, posture_step_angle=1e9), False)])
+UNLIMITED = TrotParams(posture_step=1e9, posture_step_angle=1e9)
+
+
+@pytest.mark.parametrize(("params", "smooth"), [(TrotParams(), True), (UNLIMITED, False)])
 def test_a_posture_jump_is_approached_without_launching_the_body(params, smooth):
     """Standing low and pitched nose-down, then told to stand tall and level at once (what a
     whole-body posture does when a new EE goal starts at the arm): the base rises back to its
