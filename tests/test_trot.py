@@ -47,14 +47,14 @@ def test_climbs_and_descends_low_stairs():
         assert not fell and e_v < 0.15, (terrain, e_v)
 
 
-UNLIMITED = TrotParams(posture_step=1e9, posture_step_angle=1e9)
+UNLIMITED = TrotParams(posture_rate=1e9, posture_rate_angle=1e9)
 
 
 @pytest.mark.parametrize(("params", "smooth"), [(TrotParams(), True), (UNLIMITED, False)])
 def test_a_posture_jump_is_approached_without_launching_the_body(params, smooth):
     """Standing low and pitched nose-down, then told to stand tall and level at once (what a
     whole-body posture does when a new EE goal starts at the arm): the base rises back to its
-    height without being thrown up. Without the step limit the stance legs kick it off the
+    height without being thrown up. Without the rate limit the stance legs kick it off the
     ground and it comes down in a heap."""
     env = B2Z1Env(EnvConfig(terrain="flat", level=0, base_command_interval_s=3600.0, domain_randomization=False))
     obs, info = env.reset(seed=0)

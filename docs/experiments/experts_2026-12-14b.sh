@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The experts after the posture step limit (session 4, 2026-12-14), on held-out seeds never
+# The experts after the posture rate limit (session 4, 2026-12-14), on held-out seeds never
 # used before: pi_s on quasi-level ground (20 episodes per flat level, simultaneous base and EE
 # commands) and its reach tests (the seeds of workspace_2026-12-14.sh, a paired comparison);
 # pi_l on the whole course and BL+IK on the stairs, 20 episodes per cell. From the repository root.

@@ -4,8 +4,12 @@ Given the privileged state of one env step, the base command and the env's gait 
 it returns 12 leg joint targets. It follows the env's gait clock (stance for the first
 ``DUTY_FACTOR`` of each foot's cycle) and keeps a small memory updated from the observed
 trajectory only — a pose reference held within a few centimetres / 0.05 rad of the
-actual base, each foot's liftoff and touchdown points — so that it can label states
-another policy visited:
+actual base, each foot's liftoff and touchdown points, the body posture it follows — so
+that it can label states another policy visited:
+
+- posture: the asked ``BodyPosture`` (from the EE command, for pi_s) is followed at a
+  limited rate (``TrotParams.posture_rate``): a jump, as when a new EE goal starts at the
+  arm, would jump the stance targets and throw the body off the ground;
 
 - ground: the plane through the four latest touchdown points (the feet's own map of the
   ground); the desired base sits ``BodyPosture.height`` above it, pitched with it by
@@ -68,8 +72,8 @@ class TrotParams:
     path_samples: int = 8  # terrain samples along a swing path for its apex
     restep: float = 0.08  # m: standing, a foot this far from its nominal place makes the legs step in place
     set_down_under_foot: bool = True  # the last third of a swing aims at the ground under the foot itself
-    posture_step: float = 0.02  # m: the desired base height stays this close to the actual one
-    posture_step_angle: float = 0.08  # rad: the desired roll and pitch stay this close to the actual ones
+    posture_rate: float = 0.25  # m/s: how fast the trot follows a change of the posture's height
+    posture_rate_angle: float = 1.0  # rad/s: ... and of its pitch and roll
 
 
 @dataclass
@@ -102,6 +106,19 @@ class Trot:
         self._touchdown = np.zeros((4, 3))  # soles at the latest touchdowns
         self._was_stance = np.ones(4, dtype=np.bool_)
         self._started = np.zeros(1, dtype=np.bool_)
+        self._posture: np.ndarray | None = None  # the posture followed: the asked one, rate-limited
+
+    def _follow(self, posture: BodyPosture) -> np.ndarray:
+        """Rate-limit posture changes (a memory of the observed EE commands the posture comes
+        from): a posture jump, as when a new EE goal starts at the arm, would jump the stance
+        targets and throw the body off the ground."""
+        asked = np.array([posture.height, posture.pitch, posture.roll])
+        if self._posture is None:
+            self._posture = asked
+        else:
+            rate = CONTROL_DT * np.array([self.params.posture_rate, self.params.posture_rate_angle, self.params.posture_rate_angle])
+            self._posture = self._posture + np.clip(asked - self._posture, -rate, rate)
+        return self._posture
 
     def targets(self, priv: dict, command: np.ndarray, phase: float, posture: BodyPosture, q_leg: np.ndarray) -> np.ndarray:
         """12 leg joint targets (rad) for this control step."""
@@ -115,7 +132,7 @@ class Trot:
             float(priv.get("payload", 0.0)),
             np.asarray(command, np.float64),
             float(phase),
-            np.array([posture.height, posture.pitch, posture.roll]),
+            self._follow(posture),
             np.ascontiguousarray(q_leg, np.float64),
             self._p,
             self.perceptive,
@@ -136,7 +153,6 @@ _REF_GAIN, _YAW_GAIN, _YAW_DAMP, _VEL_DAMP = _P["ref_gain"], _P["yaw_gain"], _P[
 _XY_SLACK, _YAW_SLACK, _REACH_DOWN, _EDGE = _P["xy_slack"], _P["yaw_slack"], _P["reach_down"], _P["edge_margin"]
 _TERRAIN_PITCH, _SAMPLES, _RESTEP, _UNDER = _P["terrain_pitch"], _P["path_samples"], _P["restep"], _P["set_down_under_foot"]
 _ORDERED_SHIFTS = np.ascontiguousarray(EDGE_SHIFTS[EDGE_ORDER])
-_POSTURE_STEP, _POSTURE_STEP_ANGLE = _P["posture_step"], _P["posture_step_angle"]
 _TOTAL_MASS = R.total_mass()
 
 
@@ -224,17 +240,10 @@ def _trot_step(base_pos, base_quat, vel_w, ang_vel_b, feet_w, contact, payload, 
     des_yaw = yaw + command[1] * p[_LEAD] + p[_YAW_GAIN] * yaw_err - p[_YAW_DAMP] * (yaw_rate - command[1])
     normal, offset = fit_plane(touchdown)
     ground_z = -(offset + normal[0] * lead[0] + normal[1] * lead[1]) / normal[2]
-    # a new posture is approached, not jumped to: a jump of the stance targets launches the body
-    des_z = min(max(ground_z + posture[0], base_pos[2] - p[_POSTURE_STEP]), base_pos[2] + p[_POSTURE_STEP])
-    des_pos = np.array([lead[0], lead[1], des_z])
+    des_pos = np.array([lead[0], lead[1], ground_z + posture[0]])
     c, s = np.cos(des_yaw), np.sin(des_yaw)
     slope_fwd = -(normal[0] * c + normal[1] * s) / normal[2]
-    roll = np.arctan2(base_rot[2, 1], base_rot[2, 2])
-    pitch = np.arcsin(min(max(-base_rot[2, 0], -1.0), 1.0))
-    step = p[_POSTURE_STEP_ANGLE]
-    des_roll = min(max(posture[2], roll - step), roll + step)
-    des_pitch = min(max(posture[1] - p[_TERRAIN_PITCH] * np.arctan(slope_fwd), pitch - step), pitch + step)
-    des_rot = mat_from_rpy(des_roll, des_pitch, des_yaw)
+    des_rot = mat_from_rpy(posture[2], posture[1] - p[_TERRAIN_PITCH] * np.arctan(slope_fwd), des_yaw)
 
     # foot targets in the world
     targets_w = feet_w.copy()
