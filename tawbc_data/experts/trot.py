@@ -116,7 +116,8 @@ class Trot:
         if self._posture is None:
             self._posture = asked
         else:
-            rate = CONTROL_DT * np.array([self.params.posture_rate, self.params.posture_rate_angle, self.params.posture_rate_angle])
+            p = self.params
+            rate = CONTROL_DT * np.array([p.posture_rate, p.posture_rate_angle, p.posture_rate_angle])
             self._posture = self._posture + np.clip(asked - self._posture, -rate, rate)
         return self._posture
 
