@@ -40,6 +40,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--round-epochs", type=int, default=TrainConfig.round_epochs, help="epochs per DAgger round")
     p.add_argument("--batch-size", type=int, default=TrainConfig.batch_size)
     p.add_argument("--lr", type=float, default=TrainConfig.lr)
+    p.add_argument(
+        "--threads",
+        type=int,
+        default=TrainConfig.threads,
+        help="torch threads for training (default %(default)s; 1 for each of two runs sharing 2 cores)",
+    )
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--dagger-rounds", type=int, default=0, help="online rounds after the offline one (default 0)")
     p.add_argument("--episodes-per-round", type=int, default=20)
@@ -73,6 +79,7 @@ def main(argv: list[str] | None = None) -> int:
             lr=args.lr,
             labels=args.labels,
             seed=args.seed,
+            threads=args.threads,
         )
         lo, _, hi = args.eval_levels.partition("-")
         eval_levels = list(range(int(lo), int(hi or lo) + 1))

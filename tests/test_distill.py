@@ -239,3 +239,13 @@ def test_a_grid_student_trains_on_grid_data_and_is_given_the_grid(small_dataset,
         CollectConfig(driver=str(run), exteroception="rings", **SMALL_RUN)
     collect(config, tmp_path / "driven", episodes=1, progress=False)
     assert load(tmp_path / "driven").episode_meta[0]["exteroception"] == "grid"
+
+
+BAD_OPTIONS = [("--threads", "threads 0 is out of range"), ("--epochs", "epochs 0 is out of range")]
+
+
+@pytest.mark.parametrize(("option", "message"), BAD_OPTIONS)
+def test_bad_training_options_exit_with_one_clear_error(option, message, tmp_path, capsys):
+    assert distill_main(["--dataset", str(tmp_path), "--out", str(tmp_path / "run"), option, "0"]) == 2
+    assert message in capsys.readouterr().err
+    assert not (tmp_path / "run").exists()
