@@ -112,13 +112,14 @@ class Trot:
         """Rate-limit posture changes (a memory of the observed EE commands the posture comes
         from): a posture jump, as when a new EE goal starts at the arm, would jump the stance
         targets and throw the body off the ground."""
-        asked = np.array([posture.height, posture.pitch, posture.roll])
+        asked = (posture.height, posture.pitch, posture.roll)
         if self._posture is None:
-            self._posture = asked
-        else:
-            p = self.params
-            rate = CONTROL_DT * np.array([p.posture_rate, p.posture_rate_angle, p.posture_rate_angle])
-            self._posture = self._posture + np.clip(asked - self._posture, -rate, rate)
+            self._posture = np.array(asked)
+        else:  # plain floats: np.clip on three numbers costs more than the arithmetic
+            rates = (self.params.posture_rate, self.params.posture_rate_angle, self.params.posture_rate_angle)
+            for i, (a, rate) in enumerate(zip(asked, rates, strict=True)):
+                step = rate * CONTROL_DT
+                self._posture[i] += min(max(a - self._posture[i], -step), step)
         return self._posture
 
     def targets(self, priv: dict, command: np.ndarray, phase: float, posture: BodyPosture, q_leg: np.ndarray) -> np.ndarray:
