@@ -7,7 +7,7 @@ after the first (which warms up). Prints a table, then one line per variant:
 
     <encoder> samples/s: <value>
 
-Usage: python benchmarks/distill_train.py [--epochs 4] [--episodes 8]
+Usage: python benchmarks/distill_train.py [--epochs 4] [--episodes 8] [--threads 2]
 """
 
 from __future__ import annotations
@@ -29,6 +29,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--epochs", type=int, default=4)
     parser.add_argument("--episodes", type=int, default=8)
+    parser.add_argument("--threads", type=int, default=TrainConfig.threads, help="torch threads (tawbc-distill --threads)")
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         root = Path(tmp) / "loco"
@@ -40,7 +41,7 @@ def main() -> None:
         )
         data = DistillData.from_paths([root], 10)
     idx = torch.arange(len(data))
-    cfg = TrainConfig()
+    cfg = TrainConfig(threads=args.threads)
     results = {}
     for encoder in TERRAIN_ENCODERS:
         student = Student(StudentConfig(terrain=encoder))
