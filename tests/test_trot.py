@@ -67,6 +67,7 @@ def test_a_posture_jump_is_approached_without_launching_the_body(params, smooth)
         q = obs["proprio"][PROPRIO_SLICES["q"]][:12].astype(np.float64)
         target = trot.targets(info, np.zeros(2), info["gait_phase"], posture, q)
         obs, _, _, _, info = env.step((target - R.DEFAULT_LEG_Q) / env.config.action_scale)
-        v_up = max(v_up, info["base_lin_vel"][2]) if t >= 100 else v_up
+        if t >= 100:
+            v_up = max(v_up, info["base_lin_vel"][2])
     tall = abs(env.base_pos[2] - BodyPosture().height) < 0.03
     assert (tall and v_up < 0.8) == smooth, (env.base_pos[2], v_up)

@@ -20,7 +20,7 @@ import json
 
 import numpy as np
 
-from tawbc_data.evaluate import EpisodeLog, batch_obs, cell_metrics
+from tawbc_data.evaluate import EpisodeLog, cell_metrics, run_episode
 from tawbc_data.experts.loco import LocoExpert
 from tawbc_data.experts.trot import TrotParams
 from tawbc_data.sim.env import B2Z1Env, EnvConfig
@@ -32,30 +32,26 @@ AFTER_SWITCH_S = 1.5
 
 
 def episode(env: B2Z1Env, policy: LocoExpert, seed: int) -> tuple[EpisodeLog, dict]:
-    obs, info = env.reset(seed=seed)
-    policy.reset(1)
-    log, stats = EpisodeLog(), {"landings": 0, "edge": 0, "switches": []}
-    was = np.array(info["contact"])
-    last_cmd = info["base_command"].copy()
-    for t in range(env.max_steps):
-        mean, _ = policy.act(batch_obs([obs]), [info])
-        prev_feet = info["foot_pos"]
-        obs, _, terminated, truncated, info = env.step(mean[0])
-        log.record(info, prev_feet)
+    """tawbc-eval's episode, with touchdowns and command changes counted after each step."""
+    stats = {"landings": 0, "edge": 0, "switches": [], "steps": 0}
+    last: dict = {}
+
+    def observe(info: dict) -> bool:
         contact = np.array(info["contact"])
-        for k in np.flatnonzero(contact & ~was):
-            p = info["foot_pos"][k]
-            h = env.course.height(p[0] + PROBES[:, 0], p[1] + PROBES[:, 1])
-            stats["landings"] += 1
-            kink = max(abs(h[0] + h[1] - 2 * h[4]), abs(h[2] + h[3] - 2 * h[4]))  # zero on a plane, a slope included
-            stats["edge"] += bool(kink > 0.01)
-        was = contact
-        if np.any(info["base_command"] != last_cmd):
-            stats["switches"].append(t * CONTROL_DT)
-            last_cmd = info["base_command"].copy()
-        if terminated or truncated:
-            break
-    log.fell = bool(info["fall"] or info["numerical_instability"])
+        if last:  # the first step is the baseline: the robot stands on four feet after the reset
+            for k in np.flatnonzero(contact & ~last["contact"]):
+                p = info["foot_pos"][k]
+                h = env.course.height(p[0] + PROBES[:, 0], p[1] + PROBES[:, 1])
+                stats["landings"] += 1
+                kink = max(abs(h[0] + h[1] - 2 * h[4]), abs(h[2] + h[3] - 2 * h[4]))  # zero on a plane, a slope too
+                stats["edge"] += bool(kink > 0.01)
+            if np.any(info["base_command"] != last["command"]):
+                stats["switches"].append(stats["steps"] * CONTROL_DT)
+        last.update(contact=contact, command=info["base_command"].copy())
+        stats["steps"] += 1
+        return False  # never stops the episode
+
+    log = run_episode(env, policy, seed, stop=observe)
     stats["end_s"] = len(log.command) * CONTROL_DT
     return log, stats
 
