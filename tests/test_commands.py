@@ -44,7 +44,11 @@ def test_fcp_goals_are_spherical_around_the_centre_of_s():
     assert 0.4 - 1e-9 <= ls.min() and ls.max() <= 0.8 + 1e-9
     assert -np.pi / 3 - 1e-9 <= ps.min() and ps.max() <= np.pi / 4 + 1e-9 and ps.min() < -0.95
     assert -1.2 - 1e-9 <= ys.min() and ys.max() <= 1.2 + 1e-9 and ys.max() > 1.15
-    assert np.abs(rpys).max() <= np.pi / 2 + 1e-9 and np.abs(rpys).max() > 1.5
+    # orientation: the EE x axis points outward along (p, y), turned by up to 0.5 rad per axis
+    x_axis_p, x_axis_y = -rpys[:, 1], rpys[:, 2]  # the x axis of rpy (r, q, w) has elevation -q, azimuth w
+    for delta in (rpys[:, 0], ps - x_axis_p, x_axis_y - ys):
+        assert np.abs(delta).max() <= 0.5 + 1e-9 and np.abs(delta).max() > 0.49
+        assert abs(delta.mean()) < 0.03  # centred on the outward direction
     # p_c: the shoulder at the nominal stance, above the FCP
     assert C.SPHERE_CENTRE_IN_G[2] == pytest.approx(NOMINAL_HEIGHT + 0.085 + 0.1035)
 

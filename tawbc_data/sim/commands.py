@@ -9,7 +9,11 @@ EE goal, by mode:
 - ``fcp`` (the paper): position in spherical coordinates (l, p, y) around the centre of
   the sampling frame S, which has G's orientation and sits at the fixed offset p_c in G
   (the shoulder at the nominal stance); l in [0.4, 0.8] m, p (elevation) in
-  [-pi/3, pi/4], y in [-1.2, 1.2]; orientation rpy each ~ U(-pi/2, pi/2) in S.
+  [-pi/3, pi/4], y in [-1.2, 1.2]. Orientation (the paper gives none; we follow VBC,
+  whose sampling it cites): the EE x axis points away from the sphere centre along the
+  goal's direction, rpy (0, -p, y) in S, plus a delta in roll, pitch and yaw each
+  ~ U(-0.5, 0.5) rad. Earlier each of roll, pitch, yaw was ~ U(-pi/2, pi/2) in
+  S (our first choice), which put most goals out of the Z1's reach (docs/RESULTS.md).
 - ``base`` (ablation d): the same sphere fixed in the base frame B, centred on the
   shoulder.
 - ``arm_config`` (pi_l): the pose, in B, of forward kinematics of a random arm
@@ -43,7 +47,7 @@ BASE_COMMAND_INTERVAL = 5.0  # s
 EE_L_RANGE = (0.4, 0.8)  # m
 EE_P_RANGE = (-np.pi / 3, np.pi / 4)  # rad, elevation
 EE_Y_RANGE = (-1.2, 1.2)  # rad, azimuth
-EE_RPY_RANGE = (-np.pi / 2, np.pi / 2)  # rad, each of roll, pitch, yaw
+EE_DELTA_RPY_RANGE = (-0.5, 0.5)  # rad, each of roll, pitch, yaw, about the pointing-outward orientation
 EE_GOAL_INTERVAL = 3.0  # s, T_i
 GOAL_MODES: tuple[str, ...] = ("fcp", "base", "arm_config")
 
@@ -146,6 +150,12 @@ def spherical_offset(l: float, p: float, y: float) -> np.ndarray:
     return l * np.array([np.cos(p) * np.cos(y), np.cos(p) * np.sin(y), np.sin(p)])
 
 
+def goal_orientation(p: float, y: float, delta_rpy: np.ndarray) -> np.ndarray:
+    """The EE x axis along the direction (p, y) from the sphere centre, turned by ``delta_rpy``
+    (added to the Euler angles, as VBC does)."""
+    return mat_from_rpy(delta_rpy[0], -p + delta_rpy[1], y + delta_rpy[2])
+
+
 def _inside_box(p_local: np.ndarray, centre, half, margin: float) -> bool:
     return bool(np.all(np.abs(p_local - np.asarray(centre)) <= np.asarray(half) + margin))
 
@@ -180,8 +190,8 @@ class EEGoalSampler:
             q = rng.uniform(*self._arm_range)
             return None if self.arm.touches_body(q) else self.arm.fk_in_base(q)
         centre = SPHERE_CENTRE_IN_G if self.mode == "fcp" else SHOULDER_IN_BASE
-        offset = spherical_offset(rng.uniform(*EE_L_RANGE), rng.uniform(*EE_P_RANGE), rng.uniform(*EE_Y_RANGE))
-        return centre + offset, mat_from_rpy(*rng.uniform(*EE_RPY_RANGE, 3))
+        l, p, y = rng.uniform(*EE_L_RANGE), rng.uniform(*EE_P_RANGE), rng.uniform(*EE_Y_RANGE)
+        return centre + spherical_offset(l, p, y), goal_orientation(p, y, rng.uniform(*EE_DELTA_RPY_RANGE, 3))
 
     def collides(self, pos_w, rot_w, base_pos, base_rot) -> bool:
         wrist_w = pos_w - WRIST_TO_EE * rot_w[:, 0]
