@@ -7,10 +7,7 @@ import pytest
 
 from tawbc_data.experts import POLICY_NAMES, Policy, make_policy
 from tawbc_data.experts.protocol import batch_obs
-from tawbc_data.experts.wbc import reach_posture
 from tawbc_data.sim.env import B2Z1Env, EnvConfig
-from tawbc_data.sim.rotations import mat_from_rpy
-from tawbc_data.sim.sensing import NOMINAL_HEIGHT
 
 
 def test_registry_builds_every_policy_behind_the_protocol():
@@ -54,15 +51,3 @@ def test_an_expert_labels_states_another_policy_drives():
     # a fresh memory labels differently at first; within 1.5 s the labels agree to 0.1 action
     # units (0.025 rad), what is left being the pose references' slack
     assert max(gaps[:5]) > 0.3 and max(gaps[75:]) < 0.1, (max(gaps[:5]), max(gaps[75:]))
-
-
-def test_reach_posture_lowers_and_pitches_toward_low_goals_and_rises_for_high_ones():
-    base, rot = np.array([0.0, 0.0, NOMINAL_HEIGHT]), mat_from_rpy(0, 0, 0)
-    low = reach_posture(np.array([0.8, 0.0, 0.10]), base, rot, 0.0, walking=False)  # the bottle
-    assert low.height < NOMINAL_HEIGHT - 0.1 and low.pitch > 0.4
-    high = reach_posture(np.array([0.5, 0.0, 1.5]), base, rot, 0.0, walking=False)
-    assert high.height > NOMINAL_HEIGHT and high.pitch < -0.2
-    near = reach_posture(np.array([0.4, 0.0, 0.75]), base, rot, 0.0, walking=False)
-    assert near.height == pytest.approx(NOMINAL_HEIGHT) and near.pitch == pytest.approx(0.0)
-    walking = reach_posture(np.array([0.8, 0.0, 0.10]), base, rot, 0.0, walking=True)
-    assert 0 < walking.pitch < low.pitch

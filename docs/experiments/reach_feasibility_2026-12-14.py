@@ -3,9 +3,10 @@
 Kinematics only, no dynamics and no collisions but the arm's keep-out rows: the robot stands
 at its nominal pose on flat ground; for each of 60 targets of the env's sampler the DLS IK
 is iterated to convergence (150 steps) from the home configuration, with the base at the
-nominal posture, at pi_s's rule-based reach posture (experts.wbc.reach_posture), and at each
-of 72 base postures (height change x pitch x yaw, over the fixed feet); a target counts when
-E_eep <= 0.03 m and E_eeo <= 0.2 rad.
+nominal posture, at pi_s's posture (the reachability map, experts.reach_map; until commit
+82d6534 a rule, experts.wbc.reach_posture), and at each of 72 base postures (height change x
+pitch x yaw, over the fixed feet); a target counts when E_eep <= 0.03 m and E_eeo <= 0.2 rad.
+The figures in docs/RESULTS.md name the commit they were run at.
 
 Usage: .venv/bin/python docs/experiments/reach_feasibility_2026-12-14.py
 """
@@ -15,7 +16,7 @@ import itertools
 import numpy as np
 
 from tawbc_data.evaluate import sphere_target
-from tawbc_data.experts.wbc import reach_posture
+from tawbc_data.experts.reach_map import ReachMap
 from tawbc_data.metrics import REACH_POS_TOL, REACH_ROT_TOL
 from tawbc_data.sim import robot as R
 from tawbc_data.sim.env import B2Z1Env, EnvConfig
@@ -40,11 +41,12 @@ def reached(goal_pos, goal_rot, dh, pitch, yaw, roll=0.0) -> bool:
 
 grid = list(itertools.product((-0.15, -0.075, 0.0, 0.05), (-0.35, -0.15, 0.0, 0.2, 0.4, 0.6), (-0.3, 0.0, 0.3)))
 nominal = rules = best = 0
+reach_map = ReachMap()
 n = 60
 for _ in range(n):
     goal_pos, goal_rot = sphere_target(env, rng)
     nominal += reached(goal_pos, goal_rot, 0.0, 0.0, 0.0)
-    p = reach_posture(goal_pos, base[:3], base_rot, ground, walking=False)
+    p = reach_map.posture(goal_pos, base[:3], np.arctan2(base_rot[1, 0], base_rot[0, 0]), ground, 1.0)
     rules += reached(goal_pos, goal_rot, p.height - (base[2] - ground), p.pitch, 0.0, p.roll)
     best += any(reached(goal_pos, goal_rot, *c) for c in grid)
-print(f"of {n} targets: {nominal} at the nominal posture, {rules} at the reach posture, {best} at the best of {len(grid)}")
+print(f"of {n} targets: {nominal} at the nominal posture, {rules} at pi_s's posture, {best} at the best of {len(grid)}")

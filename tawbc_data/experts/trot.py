@@ -113,13 +113,12 @@ class Trot:
         from): a posture jump, as when a new EE goal starts at the arm, would jump the stance
         targets and throw the body off the ground."""
         asked = (posture.height, posture.pitch, posture.roll)
-        if self._posture is None:
-            self._posture = np.array(asked)
-        else:  # plain floats: np.clip on three numbers costs more than the arithmetic
-            rates = (self.params.posture_rate, self.params.posture_rate_angle, self.params.posture_rate_angle)
-            for i, (a, rate) in enumerate(zip(asked, rates, strict=True)):
-                step = rate * CONTROL_DT
-                self._posture[i] += min(max(a - self._posture[i], -step), step)
+        if self._posture is None:  # from the nominal one, where the env starts the robot
+            self._posture = np.array([NOMINAL_HEIGHT, 0.0, 0.0])
+        rates = (self.params.posture_rate, self.params.posture_rate_angle, self.params.posture_rate_angle)
+        for i, (a, rate) in enumerate(zip(asked, rates, strict=True)):  # plain floats: np.clip costs more
+            step = rate * CONTROL_DT
+            self._posture[i] += min(max(a - self._posture[i], -step), step)
         return self._posture
 
     def targets(self, priv: dict, command: np.ndarray, phase: float, posture: BodyPosture, q_leg: np.ndarray) -> np.ndarray:

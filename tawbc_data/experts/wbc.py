@@ -1,73 +1,47 @@
 """pi_s (``wbc``) and the Blind WBC baseline (``blind-wbc``): the trot with a whole-body posture.
 
-On quasi-level ground the base helps the arm: it lowers and pitches nose-down toward a
-low EE goal in front (the paper's bottle on the ground), rises and pitches nose-up
-toward a high one, and rolls toward a goal to the side, so that the goal comes within
-the arm's comfortable reach from the shoulder. ``blind-wbc`` does the same without
-knowing the terrain.
+On quasi-level ground the base helps the arm: its height, pitch and roll come from a
+reachability map (``experts.reach_map``), built offline with the env's own arm IK, which
+holds for each EE goal around the shoulder the least-moving base posture that brings the
+goal within the arm's reach with a margin (for a low goal in front, the paper's bottle:
+lower and pitch nose-down). Walking, the base moves ``walking_share`` of that. The goal
+looked up is the EE command of the moment (as o^p carries it). ``blind-wbc`` does the same
+without knowing the terrain.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
+from functools import cache
 
 import numpy as np
 
 from tawbc_data.experts.loco import LocoExpert
+from tawbc_data.experts.reach_map import ReachMap
 from tawbc_data.experts.trot import BodyPosture
-from tawbc_data.sim.commands import SHOULDER_IN_BASE
 from tawbc_data.sim.rotations import mat_from_quat
-from tawbc_data.sim.sensing import NOMINAL_HEIGHT
+
+WALKING_SHARE = 0.5  # share of the map's posture the base takes while walking
 
 
-@dataclass(frozen=True)
-class ReachPosture:
-    """How far the base may move to help the arm, standing and walking."""
-
-    comfort_reach: float = 0.55  # m from the shoulder the arm reaches without help
-    max_lower: float = 0.15  # m the base may lower (standing)
-    max_raise: float = 0.05  # m it may rise
-    max_pitch_down: float = 0.6  # rad nose-down (standing)
-    max_pitch_up: float = 0.35  # rad nose-up
-    max_roll: float = 0.25  # rad toward a goal to the side
-    walking_share: float = 0.5  # share of those ranges used while walking
-
-
-def reach_posture(goal_w: np.ndarray, base_pos: np.ndarray, base_rot: np.ndarray, ground_z: float, walking: bool,
-                  limits: ReachPosture = ReachPosture()) -> BodyPosture:  # fmt: skip
-    """Base height, pitch and roll that bring the shoulder toward an EE goal (world)."""
-    yaw = np.arctan2(base_rot[1, 0], base_rot[0, 0])
-    c, s = np.cos(yaw), np.sin(yaw)
-    d = goal_w - base_pos
-    fwd, side = c * d[0] + s * d[1], -s * d[0] + c * d[1]
-    shoulder_z = ground_z + NOMINAL_HEIGHT + SHOULDER_IN_BASE[2]
-    dz = goal_w[2] - shoulder_z  # below the nominal shoulder: < 0
-    horizontal = np.hypot(fwd - SHOULDER_IN_BASE[0], side)
-    excess = max(np.hypot(horizontal, dz) - limits.comfort_reach, 0.0)
-    share = limits.walking_share if walking else 1.0
-    gain = min(excess / 0.3, 1.0) * share  # full help 30 cm beyond the comfortable reach
-    elevation = np.arctan2(dz, max(horizontal, 0.15))  # < 0 for low goals
-    if dz < 0:  # low: lower, nose down, and tip the side of the goal down
-        pitch = gain * limits.max_pitch_down * min(-elevation / (np.pi / 3), 1.0)
-        height = NOMINAL_HEIGHT - gain * limits.max_lower * min(-elevation / (np.pi / 4), 1.0)
-        roll = -gain * limits.max_roll * np.clip(side / 0.6, -1.0, 1.0)
-    else:  # high: rise and lift the nose
-        pitch = -gain * limits.max_pitch_up * min(elevation / (np.pi / 4), 1.0)
-        height = NOMINAL_HEIGHT + gain * limits.max_raise
-        roll = 0.0
-    return BodyPosture(height=height, pitch=pitch, roll=roll)
+@cache
+def _shared_map() -> ReachMap:
+    return ReachMap()
 
 
 class WbcExpert(LocoExpert):
-    def __init__(self, course, *args, limits: ReachPosture = ReachPosture(), **kwargs):
+    def __init__(self, course, *args, walking_share: float = WALKING_SHARE, reach_map: ReachMap | None = None, **kwargs):
         super().__init__(course, *args, **kwargs)
+        if not 0.0 <= walking_share <= 1.0:
+            raise ValueError(f"walking_share {walking_share} is out of range; allowed: 0..1")
         self.name = "wbc" if course is not None else "blind-wbc"
-        self.limits = limits
+        self.walking_share = walking_share
+        self.reach_map = reach_map if reach_map is not None else _shared_map()
 
     def posture(self, obs_row: Mapping[str, np.ndarray], priv: Mapping) -> BodyPosture:
-        base_rot = mat_from_quat(priv["base_quat"])
+        rot = mat_from_quat(priv["base_quat"])
         normal, offset, base = priv["fcp_normal"], priv["fcp_offset"], priv["base_pos"]
         ground_z = -(offset + normal[0] * base[0] + normal[1] * base[1]) / normal[2]  # the FCP under the base
-        walking = bool(np.any(priv["base_command"] != 0.0))
-        return reach_posture(priv["ee_goal_pos"], priv["base_pos"], base_rot, ground_z, walking, self.limits)
+        share = self.walking_share if np.any(priv["base_command"] != 0.0) else 1.0
+        yaw = float(np.arctan2(rot[1, 0], rot[0, 0]))
+        return self.reach_map.posture(priv["ee_goal_pos"], base, yaw, ground_z, share)
