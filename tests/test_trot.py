@@ -62,7 +62,7 @@ def test_a_posture_jump_is_approached_without_launching_the_body(params, smooth)
     trot = Trot(env.course, params)
     low = BodyPosture(height=BodyPosture().height - 0.15, pitch=0.3)
     v_up = 0.0
-    for t in range(150):
+    for t in range(200):  # 2 s low, then 2 s to rise (0.15 m at posture_rate 0.12 m/s)
         posture = low if t < 100 else BodyPosture()
         q = obs["proprio"][PROPRIO_SLICES["q"]][:12].astype(np.float64)
         target = trot.targets(info, np.zeros(2), info["gait_phase"], posture, q)

@@ -72,8 +72,8 @@ class TrotParams:
     path_samples: int = 8  # terrain samples along a swing path for its apex
     restep: float = 0.08  # m: standing, a foot this far from its nominal place makes the legs step in place
     set_down_under_foot: bool = True  # the last third of a swing aims at the ground under the foot itself
-    posture_rate: float = 0.25  # m/s: how fast the trot follows a change of the posture's height
-    posture_rate_angle: float = 1.0  # rad/s: ... and of its pitch and roll
+    posture_rate: float = 0.12  # m/s: how fast the trot follows a change of the posture's height
+    posture_rate_angle: float = 0.5  # rad/s: ... and of its pitch and roll
 
 
 @dataclass
@@ -106,6 +106,7 @@ class Trot:
         self._touchdown = np.zeros((4, 3))  # soles at the latest touchdowns
         self._was_stance = np.ones(4, dtype=np.bool_)
         self._started = np.zeros(1, dtype=np.bool_)
+        self._restep_left = np.zeros(1, dtype=np.int64)  # control steps left of a step in place
         self._posture: np.ndarray | None = None  # the posture followed: the asked one, rate-limited
 
     def _follow(self, posture: BodyPosture) -> np.ndarray:
@@ -143,6 +144,7 @@ class Trot:
             self._touchdown,
             self._was_stance,
             self._started,
+            self._restep_left,
         )
 
 
@@ -155,6 +157,7 @@ _XY_SLACK, _YAW_SLACK, _REACH_DOWN, _EDGE = _P["xy_slack"], _P["yaw_slack"], _P[
 _TERRAIN_PITCH, _SAMPLES, _RESTEP, _UNDER = _P["terrain_pitch"], _P["path_samples"], _P["restep"], _P["set_down_under_foot"]
 _ORDERED_SHIFTS = np.ascontiguousarray(EDGE_SHIFTS[EDGE_ORDER])
 _TOTAL_MASS = R.total_mass()
+_RESTEP_STEPS = round(GAIT_PERIOD / CONTROL_DT)  # control steps of one gait cycle
 
 
 @numba.njit(cache=True)
@@ -172,20 +175,29 @@ def _height1(x, y, course_args):
 
 @numba.njit(cache=True)
 def _trot_step(base_pos, base_quat, vel_w, ang_vel_b, feet_w, contact, payload, command, phase, posture, q_leg, p,
-               perceptive, course_args, ref, liftoff, touchdown, was_stance, started):  # fmt: skip
+               perceptive, course_args, ref, liftoff, touchdown, was_stance, started, restep_left):  # fmt: skip
     base_rot = mat_from_quat(base_quat)
     yaw = np.arctan2(base_rot[1, 0], base_rot[0, 0])
     standing = command[0] == 0.0 and command[1] == 0.0
     foot_phase = np.empty(4)
     far = 0.0
+    cy, sy = np.cos(yaw), np.sin(yaw)
     for k in range(4):
         foot_phase[k] = (phase + FOOT_PHASE_OFFSETS[k]) % 1.0
+        # horizontal offset from the nominal place, in the heading frame: a pitched or rolled
+        # body (a reach posture, a slope) moves the feet in its own frame, not from under it
         rel = feet_w[k] - base_pos
-        ox = rel[0] * base_rot[0, 0] + rel[1] * base_rot[1, 0] + rel[2] * base_rot[2, 0] - FOOT_LINE[k, 0]
-        oy = rel[0] * base_rot[0, 1] + rel[1] * base_rot[1, 1] + rel[2] * base_rot[2, 1] - FOOT_LINE[k, 1]
+        ox = cy * rel[0] + sy * rel[1] - FOOT_LINE[k, 0]
+        oy = -sy * rel[0] + cy * rel[1] - FOOT_LINE[k, 1]
         far = max(far, np.hypot(ox, oy))
-    if standing and far > p[_RESTEP]:
-        standing = False  # step in place to put the feet back under the body
+    if not standing:
+        restep_left[0] = 0
+    elif restep_left[0] > 0:  # a step in place, once begun, lasts a whole gait cycle
+        standing = False
+        restep_left[0] -= 1
+    elif far > p[_RESTEP]:  # step in place to put the feet back under the body
+        standing = False
+        restep_left[0] = _RESTEP_STEPS - 1
     stance = np.empty(4, dtype=np.bool_)
     for k in range(4):
         stance[k] = standing or foot_phase[k] < DUTY_FACTOR

@@ -1,6 +1,7 @@
 """Arm control: damped least squares IK in the world frame (the paper's "Arm Control").
 
 Each control step, with the 6-D pose error e = [p_goal - p_ee, rotvec(R_goal R_ee^T)]
+(p_goal led by the command's velocity times the servos' time constant: ``IK_MAX_LEAD``)
 and the 6 x 6 world-frame Jacobian J of the end-effector site over the arm joints,
 dq = J^T (J J^T + lambda^2 I)^-1 e is added to the current arm joint positions to give
 the arm joint targets (clipped to the joint ranges). The arm's gravity and Coriolis
@@ -20,9 +21,14 @@ from tawbc_data.sim.rotations import matmul3, matvec3, rotvec_from_mat
 
 IK_DAMPING = 0.05  # lambda
 _IDENTITY_BASE = np.array([0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0])  # free joint at the origin, unrotated
-# largest lead of a target over its joint: the servo (time constant Kd / Kp = 0.1 s)
-# then moves the joint at no more than the Z1's 3.14 rad/s
-IK_MAX_STEP = R.ARM_VELOCITY_LIMIT * R.KD["arm_joint1"] / R.KP["arm_joint1"]
+ARM_SERVO_LAG = R.KD["arm_joint1"] / R.KP["arm_joint1"]  # s: the arm servos' time constant
+# largest lead of a target over its joint: the servo then moves the joint at no more than
+# the Z1's 3.14 rad/s
+IK_MAX_STEP = R.ARM_VELOCITY_LIMIT * ARM_SERVO_LAG
+# the IK aims where the EE command will be one servo time constant ahead (the rate of
+# the goal's interpolation, in its frame; this far at most), so that the EE does not
+# follow a moving command a servo lag behind
+IK_MAX_LEAD = 0.05  # m
 
 
 @numba.njit(cache=True)

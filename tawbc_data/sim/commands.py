@@ -108,6 +108,13 @@ class EEGoal:
     def progress(self) -> float:
         return min(self.elapsed / self.duration, 1.0)
 
+    def velocity(self) -> np.ndarray:
+        """Rate of the commanded position in the goal's frame (m/s): constant over the
+        interpolation, zero once it is done."""
+        if self.elapsed >= self.duration - 1e-9:
+            return np.zeros(3)
+        return (self.end_pos - self.start_pos) / self.duration
+
     def pose(self) -> tuple[np.ndarray, np.ndarray]:
         """Commanded (position, rotation matrix) in the goal's frame now."""
         return interpolate_pose(self.start_pos, self.start_quat, self.end_pos, self.end_quat, self.progress)

@@ -26,7 +26,15 @@ import numba
 import numpy as np
 
 from tawbc_data.sim import robot as R
-from tawbc_data.sim.arm_ik import IK_DAMPING, IK_MAX_STEP, ArmKinematics, dls_targets_kernel, feed_forward
+from tawbc_data.sim.arm_ik import (
+    ARM_SERVO_LAG,
+    IK_DAMPING,
+    IK_MAX_LEAD,
+    IK_MAX_STEP,
+    ArmKinematics,
+    dls_targets_kernel,
+    feed_forward,
+)
 from tawbc_data.sim.commands import (
     BASE_COMMAND_INTERVAL,
     EE_GOAL_INTERVAL,
@@ -333,7 +341,7 @@ class B2Z1Env(gym.Env):
             arm.dof_adr,
             v.site_xpos[arm.ee_site],
             v.site_xmat[arm.ee_site].reshape(3, 3),
-            self.goal_pos_w,
+            self._arm_goal_w,
             self.goal_rot_w,
             v.qpos,
             arm.qpos_adr,
@@ -469,6 +477,9 @@ class B2Z1Env(gym.Env):
         frame_pos, frame_rot = self._goal_frame()
         self.goal_pos_w, self.goal_rot_w, self.ee_cmd = self.goal.command(frame_pos, frame_rot, self.base_pos, self.base_rot)
         self.ee_pos, self.ee_rot = self.arm.ee_pose(self.data)
+        lead = frame_rot @ self.goal.velocity() * ARM_SERVO_LAG
+        n = float(np.linalg.norm(lead))
+        self._arm_goal_w = self.goal_pos_w + (lead * (IK_MAX_LEAD / n) if n > IK_MAX_LEAD else lead)
 
     def _observation(self) -> dict[str, np.ndarray]:
         v = self._views
