@@ -27,9 +27,11 @@ from __future__ import annotations
 import argparse
 import itertools
 import json
+import math
 import time
 from pathlib import Path
 
+import numba
 import numpy as np
 
 from tawbc_data.experts.trot import BodyPosture
@@ -124,6 +126,23 @@ def build(path: Path = MAP_PATH) -> None:
     print(f"wrote {path}: {len(cells)} cells, {int((n_ok > 0).sum())} reachable, {time.perf_counter() - t0:.0f} s")
 
 
+# compiled: the numpy version of this lookup took about a tenth of an env step per call
+@numba.njit(cache=True)
+def _trilinear(axis_l, axis_p, axis_y, values, l, p, y):
+    idx, w = np.empty(3, np.int64), np.empty(3)
+    for k, (axis, v) in enumerate(((axis_l, l), (axis_p, p), (axis_y, y))):
+        v = min(max(v, axis[0]), axis[-1])
+        i = min(max(np.searchsorted(axis, v, side="right") - 1, 0), axis.size - 2)
+        idx[k], w[k] = i, (v - axis[i]) / (axis[i + 1] - axis[i])
+    out = np.zeros(values.shape[3])
+    for da in range(2):
+        for db in range(2):
+            for dc in range(2):
+                weight = (w[0] if da else 1 - w[0]) * (w[1] if db else 1 - w[1]) * (w[2] if dc else 1 - w[2])
+                out += weight * values[idx[0] + da, idx[1] + db, idx[2] + dc]
+    return out
+
+
 class ReachMap:
     """The built map: (height change, pitch, roll) per cell, interpolated trilinearly."""
 
@@ -136,35 +155,25 @@ class ReachMap:
             or doc["ik_iterations"] != IK_ITERATIONS
         ):
             raise ValueError(f"{path} was built for another grid: rebuild it with python -m tawbc_data.experts.reach_map")
-        self.postures = POSTURES[np.array(doc["posture_index"])]  # (L, P, Y, 3)
+        self.postures = np.ascontiguousarray(POSTURES[np.array(doc["posture_index"])])  # (L, P, Y, 3)
         self.reaching = np.array(doc["reaching_postures"])
         self.home_distance = float(doc["home_distance"])
 
     def lookup(self, l: float, p: float, y: float) -> np.ndarray:
         """(height change, pitch, roll) for a goal at (l, p, y) from the nominal shoulder."""
-        out = np.zeros(3)
-        idx, w = [], []
-        for axis, v in zip(self.axes, (l, p, y), strict=True):
-            v = min(max(v, axis[0]), axis[-1])
-            i = min(int(np.searchsorted(axis, v, side="right")) - 1, len(axis) - 2)
-            idx.append(i)
-            w.append((v - axis[i]) / (axis[i + 1] - axis[i]))
-        for da, db, dc in itertools.product((0, 1), repeat=3):
-            weight = (w[0] if da else 1 - w[0]) * (w[1] if db else 1 - w[1]) * (w[2] if dc else 1 - w[2])
-            out += weight * self.postures[idx[0] + da, idx[1] + db, idx[2] + dc]
-        return out
+        return _trilinear(self.axes[0], self.axes[1], self.axes[2], self.postures, l, p, y)
 
     def posture(self, goal_w: np.ndarray, base_pos: np.ndarray, yaw: float, ground_z: float, share: float) -> BodyPosture:
         """The posture for a goal (world) over ground at ``ground_z``, ``share`` of the map's
         (1 standing, less walking)."""
-        c, s = np.cos(yaw), np.sin(yaw)
-        centre = C.SPHERE_CENTRE_IN_G
-        shoulder = np.array([base_pos[0] + c * centre[0] - s * centre[1], base_pos[1] + s * centre[0] + c * centre[1],
-                             ground_z + centre[2]])  # fmt: skip
-        d = goal_w - shoulder
-        fwd, side = c * d[0] + s * d[1], -s * d[0] + c * d[1]
-        l = float(np.sqrt(fwd * fwd + side * side + d[2] * d[2]))
-        p, y = float(np.arcsin(d[2] / max(l, 1e-9))), float(np.arctan2(side, fwd))
+        c, s = math.cos(yaw), math.sin(yaw)  # plain floats: numpy costs more on three numbers
+        cx, cy, cz = (float(v) for v in C.SPHERE_CENTRE_IN_G)
+        dx = float(goal_w[0]) - (float(base_pos[0]) + c * cx - s * cy)
+        dy = float(goal_w[1]) - (float(base_pos[1]) + s * cx + c * cy)
+        dz = float(goal_w[2]) - (ground_z + cz)
+        fwd, side = c * dx + s * dy, -s * dx + c * dy
+        l = math.sqrt(fwd * fwd + side * side + dz * dz)
+        p, y = math.asin(max(min(dz / max(l, 1e-9), 1.0), -1.0)), math.atan2(side, fwd)
         # nearer than the grid: toward the arm's home, which it reaches without help
         near = min(max((l - self.home_distance) / (self.axes[0][0] - self.home_distance), 0.0), 1.0)
         dh, pitch, roll = share * near * self.lookup(l, p, y)
