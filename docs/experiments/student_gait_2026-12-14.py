@@ -22,7 +22,7 @@ for level in range(0, 10, 2):
     for i in range(3):
         obs, info = env.reset(seed=960000 + 1000 * level + i)
         pol.reset(1)
-        for t in range(env.max_steps):
+        for _ in range(env.max_steps):
             mean, _ = pol.act(batch_obs([obs]), [info])
             obs, r, term, trunc, info = env.step(mean[0])
             rot = mat_from_quat(info["base_quat"])
