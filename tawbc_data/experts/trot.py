@@ -62,7 +62,7 @@ class TrotParams:
     lead_time: float = 0.04  # s: how far ahead of the actual base the desired one is placed
     ref_gain: float = 0.3  # share of the position-reference error added to the lead
     yaw_gain: float = 1.0  # share of the heading-reference error added to the lead
-    yaw_damping: float = 0.4  # s: heading lead taken off per rad/s of yaw-rate error
+    yaw_damping: float = 0.2  # s: heading lead taken off per rad/s of yaw-rate error (0.4 made the yaw loop oscillate)
     vel_damping: float = 0.05  # s: position lead taken off per m/s of velocity error
     xy_slack: float = 0.04  # m: the position reference stays this close to the base
     yaw_slack: float = 0.05  # rad: the heading reference stays this close to the base
