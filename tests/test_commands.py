@@ -68,6 +68,17 @@ def test_sampling_frame_s_is_g_translated_by_p_c():
     assert 0.4 - 1e-9 <= np.linalg.norm(in_s) <= 0.8 + 1e-9
 
 
+def test_goal_velocity_is_the_interpolation_rate_and_zero_once_reached():
+    eye = quat_from_mat(np.eye(3))
+    goal = C.EEGoal("G", np.zeros(3), eye, np.array([0.4, 0.0, 0.2]), eye, 2.0, hold=1.0)
+    np.testing.assert_allclose(goal.velocity(), [0.2, 0.0, 0.1])
+    before = goal.pose()[0]
+    goal.advance(0.02)
+    np.testing.assert_allclose((goal.pose()[0] - before) / 0.02, goal.velocity())
+    goal.advance(2.0)  # in the hold
+    np.testing.assert_allclose(goal.velocity(), 0.0)
+
+
 def test_interpolation_moves_from_the_current_pose_to_the_goal():
     start_rot, end_rot = mat_from_rpy(0.0, 0.0, 0.0), mat_from_rpy(0.0, 0.0, 1.0)
 

@@ -71,3 +71,30 @@ def test_a_posture_jump_is_approached_without_launching_the_body(params, smooth)
             v_up = max(v_up, info["base_lin_vel"][2])
     tall = abs(env.base_pos[2] - BodyPosture().height) < 0.03
     assert (tall and v_up < 0.8) == smooth, (env.base_pos[2], v_up)
+
+
+@pytest.mark.parametrize(("params", "still"), [(TrotParams(), True), (TrotParams(yaw_damping=0.4), False)])
+@pytest.mark.parametrize("posture", [BodyPosture(), BodyPosture(height=BodyPosture().height - 0.1)])
+def test_a_standing_robot_stands_still(params, still, posture):
+    """Told to stand (nominal or lowered 10 cm), the trot keeps all four feet down and within
+    3 cm of where they were (the arm moving on) from 3 s to 5 s after the reset, with no step
+    in place. With the old yaw damping
+    (0.4 s) its yaw loop oscillated at the control rate, rocked the stance onto diagonal
+    pairs and made it step in place most of the time."""
+    env = B2Z1Env(EnvConfig(terrain="flat", level=0, base_command_interval_s=3600.0, domain_randomization=False))
+    obs, info = env.reset(seed=0)
+    env.set_base_command(BaseCommand(0.0, 0.0))
+    trot = Trot(env.course, params)
+    stepping, lifted, start = 0, 0, None
+    for t in range(250):
+        q = obs["proprio"][PROPRIO_SLICES["q"]][:12].astype(np.float64)
+        target = trot.targets(info, np.zeros(2), info["gait_phase"], posture, q)
+        obs, _, terminated, _, info = env.step((target - R.DEFAULT_LEG_Q) / env.config.action_scale)
+        assert not terminated
+        if t == 150:
+            start = info["foot_pos"].copy()
+        if t >= 150:
+            stepping += int(trot._restep_left[0] > 0)
+            lifted += int(not info["contact"].all())
+    drift = np.hypot(*(info["foot_pos"] - start)[:, :2].T).max()
+    assert (stepping == 0 and lifted == 0 and drift < 0.03) == still, (stepping, lifted, drift)

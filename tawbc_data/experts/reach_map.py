@@ -9,11 +9,11 @@ base at each of ``POSTURES`` (height change x pitch x roll over flat ground). Ea
   else the one with the smallest error;
 - how many postures reach it (the cell's reachability).
 
-The grid stops where the trot stays upright: with the base lowered by 0.15 m or pitched
-0.6 rad nose-down, pi_s fell in 3-4 of 40 quasi-level episodes (stepping in place from so
-deep a posture), within this grid in none (docs/RESULTS.md, 2026-12-14). Preferring postures
-with reaching neighbours (a margin against the base's own error) moved the body more and
-fell more often; it was not kept.
+The grid stops where the trot stays upright: with the base allowed down to 0.15 m lower and
+0.6 rad nose-down, pi_s fell in 20 of 200 quasi-level episodes (11 of 200 after the trot's
+yaw-damping fix), within this grid in none (tuning seeds; docs/RESULTS.md, 2026-12-14).
+Preferring postures with reaching neighbours (a margin against the base's own error) moved
+the body more and fell more often; it was not kept.
 
 The map is built once by ``python -m tawbc_data.experts.reach_map`` (about a minute on one
 core) into ``reach_map.json`` beside this file; a test rebuilds some cells and compares.
@@ -37,7 +37,12 @@ import numpy as np
 from tawbc_data.experts.trot import BodyPosture
 from tawbc_data.metrics import REACH_POS_TOL, REACH_ROT_TOL
 from tawbc_data.sim import commands as C
+from tawbc_data.sim import robot as R
+from tawbc_data.sim.arm_ik import ArmKinematics
+from tawbc_data.sim.mjcf import compile_model
+from tawbc_data.sim.rotations import geodesic_angle, mat_from_rpy, quat_from_mat
 from tawbc_data.sim.sensing import NOMINAL_HEIGHT
+from tawbc_data.sim.terrain import Course, CourseSpec
 
 MAP_PATH = Path(__file__).with_name("reach_map.json")
 HEIGHTS = (-0.10, -0.05, 0.0, 0.05)  # m from the nominal height
@@ -65,17 +70,10 @@ class _Solver:
     """The env's arm IK on a kinematic model posed over flat ground at the origin."""
 
     def __init__(self):
-        from tawbc_data.sim.arm_ik import ArmKinematics
-        from tawbc_data.sim.mjcf import compile_model
-        from tawbc_data.sim.terrain import Course, CourseSpec
-
         self.arm = ArmKinematics(compile_model(Course(CourseSpec.tile("flat", 0, seed=0))))
 
     def error(self, goal_pos: np.ndarray, goal_rot: np.ndarray, dh: float, pitch: float, roll: float) -> tuple[float, float]:
         """(E_eep, E_eeo) of the converged IK with the base at posture (dh, pitch, roll)."""
-        from tawbc_data.sim import robot as R
-        from tawbc_data.sim.rotations import geodesic_angle, mat_from_rpy, quat_from_mat
-
         base = np.zeros(7)
         base[2] = NOMINAL_HEIGHT + dh
         base[3:7] = quat_from_mat(mat_from_rpy(roll, pitch, 0.0))
@@ -85,8 +83,6 @@ class _Solver:
 
     def home_distance(self) -> float:
         """How far the EE at the arm's home configuration is from the shoulder (m)."""
-        from tawbc_data.sim import robot as R
-
         return float(np.linalg.norm(self.arm.fk_in_base(np.array(R.ARM_HOME))[0] - C.SHOULDER_IN_BASE))
 
     def errors(self, goal_pos: np.ndarray, goal_rot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

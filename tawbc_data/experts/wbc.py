@@ -6,8 +6,8 @@ holds for each EE goal around the shoulder the least-moving base posture that br
 goal within the arm's reach (for a low goal in front, the paper's bottle: lower and pitch
 nose-down). Walking, the base takes less of it the faster it goes: all of it at rest, and
 ``walking_share`` of it at the fastest commanded speed or turn. The goal looked up is the EE
-command of the moment (as o^p carries it). ``blind-wbc`` does the same
-without knowing the terrain.
+command of the moment (as o^p carries it). ``blind-wbc`` does the same without knowing
+the terrain.
 """
 
 from __future__ import annotations
