@@ -64,7 +64,7 @@ class Scale:
     episode_s: float = 20.0
     levels: str = "0-9"  # of the collections and the evaluations (flat levels: quasi-level ground, up to 2 cm)
     epochs: int = 30
-    dagger_rounds: int = 1
+    dagger_rounds: int = 3  # one round left the student falling on flat ground (docs/RESULTS.md)
     dagger_episodes: int = 12
     round_epochs: int = 10
     round_eval_episodes: int = 1  # tawbc-distill's held-out check of each round, per type and level 0-2

@@ -98,3 +98,52 @@ def test_a_standing_robot_stands_still(params, still, posture):
             lifted += int(not info["contact"].all())
     drift = np.hypot(*(info["foot_pos"] - start)[:, :2].T).max()
     assert (stepping == 0 and lifted == 0 and drift < 0.03) == still, (stepping, lifted, drift)
+
+
+def test_stopping_mid_stride_lands_the_swinging_feet_first_and_starting_waits_for_a_swing_start():
+    """A standing command that comes while a pair swings lets that swing finish (the old trot
+    put the feet down wherever they were, mid-air over a stair edge); a walking command that
+    comes mid-swing keeps the feet down until their next swing begins, rather than snatching
+    them up part way through the swing."""
+    from tawbc_data.sim.gait import DUTY_FACTOR, FOOT_PHASE_OFFSETS
+
+    env = B2Z1Env(EnvConfig(terrain="flat", level=0, base_command_interval_s=3600.0, domain_randomization=False))
+    obs, info = env.reset(seed=0)
+    trot = Trot(env.course)
+
+    def step(command):
+        nonlocal obs, info
+        q = obs["proprio"][PROPRIO_SLICES["q"]][:12].astype(np.float64)
+        target = trot.targets(info, np.array(command), info["gait_phase"], BodyPosture(), q)
+        obs, _, terminated, _, info = env.step((target - R.DEFAULT_LEG_Q) / env.config.action_scale)
+        assert not terminated
+        gait_swing = (info["gait_phase"] + FOOT_PHASE_OFFSETS) % 1.0 >= DUTY_FACTOR
+        return ~trot._was_stance.copy(), gait_swing
+
+    for _ in range(100):  # walk 2 s, slowly: the feet stay near their places (no step in place)
+        swinging, _ = step((0.15, 0.0))
+    while not swinging.any():
+        swinging, _ = step((0.15, 0.0))
+    swinging_at_stop = swinging.copy()
+    # the swinging feet swing on until the gait sets them down (the rate limit brings v_x to
+    # zero within 6 steps, and the trot may step in place after that)
+    gait_swing = swinging_at_stop
+    while gait_swing[swinging_at_stop].all():
+        swinging, gait_swing = step((0.0, 0.0))
+        assert swinging[swinging_at_stop].all() or not gait_swing[swinging_at_stop].all()
+    quiet = 0
+    for _ in range(150):  # then it stands: no foot in the air for half a second
+        swinging, _ = step((0.0, 0.0))
+        quiet = 0 if swinging.any() else quiet + 1
+        if quiet == 25:
+            break
+    assert quiet == 25
+    # start walking with a pair part way through its gait swing: it waits for its next one
+    for _ in range(40):
+        _, gait_swing = step((0.0, 0.0))
+        phase_in_swing = ((info["gait_phase"] + FOOT_PHASE_OFFSETS) % 1.0 - DUTY_FACTOR) / (1 - DUTY_FACTOR)
+        if gait_swing.any() and phase_in_swing[gait_swing].min() > 0.4:
+            break
+    waiting = gait_swing.copy()
+    swinging, gait_swing = step((0.6, 0.0))
+    assert waiting.any() and not swinging[waiting].any()

@@ -74,6 +74,9 @@ class TrotParams:
     set_down_under_foot: bool = True  # the last third of a swing aims at the ground under the foot itself
     posture_rate: float = 0.12  # m/s: how fast the trot follows a change of the posture's height
     posture_rate_angle: float = 0.5  # rad/s: ... and of its pitch and roll
+    cmd_accel: float = 5.0  # m/s^2: how fast the trot follows a change of the commanded v_x
+    cmd_yaw_accel: float = 5.0  # rad/s^2: ... and of the commanded yaw rate
+    late_start: float = 0.15  # share of a swing past which a foot waits for its next swing to start
 
 
 @dataclass
@@ -108,6 +111,7 @@ class Trot:
         self._started = np.zeros(1, dtype=np.bool_)
         self._restep_left = np.zeros(1, dtype=np.int64)  # control steps left of a step in place
         self._posture: np.ndarray | None = None  # the posture followed: the asked one, rate-limited
+        self._command: np.ndarray | None = None  # the base command followed: the observed one, rate-limited
 
     def _follow(self, posture: BodyPosture) -> np.ndarray:
         """Rate-limit posture changes (a memory of the observed EE commands the posture comes
@@ -122,6 +126,18 @@ class Trot:
             self._posture[i] += min(max(a - self._posture[i], -step), step)
         return self._posture
 
+    def _follow_command(self, command: np.ndarray) -> np.ndarray:
+        """Rate-limit base-command changes (a memory of the observed commands): a jump, as at
+        each of the env's draws, moves the footholds of the swinging feet by up to half a
+        metre mid-swing. A standing command is reached the same way, so the trot slows
+        down before it stands."""
+        if self._command is None:  # from rest, where the env starts the robot
+            self._command = np.zeros(2)
+        for i, rate in enumerate((self.params.cmd_accel, self.params.cmd_yaw_accel)):  # plain floats
+            step = rate * CONTROL_DT
+            self._command[i] += min(max(command[i] - self._command[i], -step), step)
+        return self._command
+
     def targets(self, priv: dict, command: np.ndarray, phase: float, posture: BodyPosture, q_leg: np.ndarray) -> np.ndarray:
         """12 leg joint targets (rad) for this control step."""
         return _trot_step(
@@ -132,7 +148,7 @@ class Trot:
             np.asarray(priv["foot_pos"], np.float64),
             np.asarray(priv["contact"], np.bool_),
             float(priv.get("payload", 0.0)),
-            np.asarray(command, np.float64),
+            self._follow_command(np.asarray(command, np.float64)),
             float(phase),
             self._follow(posture),
             np.ascontiguousarray(q_leg, np.float64),
@@ -155,6 +171,7 @@ _SWING_CLEARANCE, _RAIBERT, _MAX_PUSH, _LEAD = _P["swing_clearance"], _P["raiber
 _REF_GAIN, _YAW_GAIN, _YAW_DAMP, _VEL_DAMP = _P["ref_gain"], _P["yaw_gain"], _P["yaw_damping"], _P["vel_damping"]
 _XY_SLACK, _YAW_SLACK, _REACH_DOWN, _EDGE = _P["xy_slack"], _P["yaw_slack"], _P["reach_down"], _P["edge_margin"]
 _TERRAIN_PITCH, _SAMPLES, _RESTEP, _UNDER = _P["terrain_pitch"], _P["path_samples"], _P["restep"], _P["set_down_under_foot"]
+_LATE_START = _P["late_start"]
 _ORDERED_SHIFTS = np.ascontiguousarray(EDGE_SHIFTS[EDGE_ORDER])
 _TOTAL_MASS = R.total_mass()
 _RESTEP_STEPS = round(GAIT_PERIOD / CONTROL_DT)  # control steps of one gait cycle
@@ -190,17 +207,27 @@ def _trot_step(base_pos, base_quat, vel_w, ang_vel_b, feet_w, contact, payload, 
         ox = cy * rel[0] + sy * rel[1] - FOOT_LINE[k, 0]
         oy = -sy * rel[0] + cy * rel[1] - FOOT_LINE[k, 1]
         far = max(far, np.hypot(ox, oy))
+    mid_swing = False  # a foot the gait lifted is still swinging
+    for k in range(4):
+        mid_swing = mid_swing or (foot_phase[k] >= DUTY_FACTOR and not was_stance[k])
     if not standing:
         restep_left[0] = 0
     elif restep_left[0] > 0:  # a step in place, once begun, lasts a whole gait cycle
         standing = False
         restep_left[0] -= 1
+    elif mid_swing:  # stand once the swinging feet have landed, not with a foot in the air
+        standing = False
     elif far > p[_RESTEP]:  # step in place to put the feet back under the body
         standing = False
         restep_left[0] = _RESTEP_STEPS - 1
     stance = np.empty(4, dtype=np.bool_)
     for k in range(4):
         stance[k] = standing or foot_phase[k] < DUTY_FACTOR
+        # a swing begins at its start: a foot whose swing the gait began while it stood
+        # (walking starts, a step in place) waits for its next one
+        late = (foot_phase[k] - DUTY_FACTOR) / (1 - DUTY_FACTOR) > p[_LATE_START]
+        if not stance[k] and was_stance[k] and late:
+            stance[k] = True
 
     # memory: liftoff and touchdown points from the observed feet
     if not started[0]:
