@@ -40,7 +40,13 @@ from tawbc_data.dataset.episode import WRITER_COLUMNS, EpisodeBuffer
 from tawbc_data.experts import POLICY_NAMES, is_policy_spec, load_policy, policy_exteroception
 from tawbc_data.experts.protocol import batch_obs
 from tawbc_data.sim import robot as R
-from tawbc_data.sim.commands import EE_GOAL_INTERVAL, BaseCommand, sample_base_command, sampling_frame
+from tawbc_data.sim.commands import (
+    EE_GOAL_INTERVAL,
+    GOAL_ORIENTATIONS,
+    BaseCommand,
+    sample_base_command,
+    sampling_frame,
+)
 from tawbc_data.sim.env import B2Z1Env, EnvConfig
 from tawbc_data.sim.mjcf import CONTROL_DT
 from tawbc_data.sim.rotations import geodesic_angle, mat_from_quat, rpy_from_mat, yaw_from_quat
@@ -215,6 +221,7 @@ def reach_test(
     terrain: str = "flat",
     level: int = 0,
     suite: str = "simple",
+    goal_orientation: str = "outward",
 ) -> list[dict]:
     """Reach tests, standing or walking (``mode``), or the bottle grasps: one row per target
     (``dataset.reach_tests``' schema). ``terrain`` is a type or ``mix`` (the types in turn,
@@ -237,6 +244,7 @@ def reach_test(
                 base_command_interval_s=3600.0,
                 episode_length_s=3600.0,
                 exteroception=extero,
+                goal_orientation=goal_orientation,
             )
             if env is None or env.config != config:
                 env = B2Z1Env(config)
@@ -289,7 +297,7 @@ def _sub_log(log: EpisodeLog, start: int, stop: int) -> EpisodeLog:
     return out
 
 
-def mixed_course(policy_name: str, episodes: int, seed: int, level: int, writer=None) -> dict:
+def mixed_course(policy_name: str, episodes: int, seed: int, level: int, writer=None, goal_orientation: str = "outward") -> dict:
     """The mixed course: standing on the flat tile of the course row ``level``, the robot
     tracks ``MIXED_REACH_GOALS`` EE goals of the FCP sampler (3 s each); then a scripted
     operator walks it along the row (+x) at ``MIXED_SPEED`` across slope up, slope down,
@@ -302,6 +310,7 @@ def mixed_course(policy_name: str, episodes: int, seed: int, level: int, writer=
         episode_length_s=3600.0,
         base_command_interval_s=3600.0,
         exteroception=policy_exteroception(policy_name),
+        goal_orientation=goal_orientation,
     )
     env = B2Z1Env(config)
     policy = load_policy(policy_name, env.course)
@@ -413,6 +422,12 @@ def build_parser() -> argparse.ArgumentParser:
         "--mixed-course", type=int, default=0, metavar="N", help="also run N episodes of the mixed course (reach, then terrain)"
     )
     parser.add_argument("--mixed-level", type=int, default=4, help="terrain level of the mixed course (default 4)")
+    parser.add_argument(
+        "--goal-orientation",
+        choices=GOAL_ORIENTATIONS,
+        default="outward",
+        help="EE goal orientations: outward (default, VBC's) or paper (rpy each U(-pi/2, pi/2) in S)",
+    )
     parser.add_argument("--out", required=True, help="output folder for metrics.json and metrics.md")
     parser.add_argument(
         "--log", action="store_true", help="also log every episode as a dataset in <out>/episodes (for tawbc-report)"
@@ -460,7 +475,9 @@ def _log_writer(out: Path, args, extero: str):
     from tawbc_data.collect import ROBOT_TYPE
     from tawbc_data.dataset.writer import DatasetWriter
 
-    env_config = dataclasses.asdict(EnvConfig(exteroception=extero, episode_length_s=args.targets_per_episode * EE_GOAL_INTERVAL))
+    seconds = args.targets_per_episode * EE_GOAL_INTERVAL
+    config = EnvConfig(exteroception=extero, episode_length_s=seconds, goal_orientation=args.goal_orientation)
+    env_config = dataclasses.asdict(config)
     for per_episode in ("terrain", "level", "seed"):
         env_config.pop(per_episode)
     evaluate = {k: getattr(args, k) for k in ("policy", "terrain", "levels", "episodes", "seed", "targets_per_episode", "suite")}
@@ -496,7 +513,9 @@ def main(argv: list[str] | None = None) -> int:
         for terrain in terrains if args.episodes else []:
             results["cells"][terrain] = {}
             for level in levels:
-                env = B2Z1Env(EnvConfig(terrain=terrain, level=level, episode_length_s=seconds, exteroception=extero))
+                config = EnvConfig(terrain=terrain, level=level, episode_length_s=seconds, exteroception=extero,
+                                   goal_orientation=args.goal_orientation)  # fmt: skip
+                env = B2Z1Env(config)
                 policy = load_policy(args.policy, env.course)
                 logs = []
                 for i in range(args.episodes):
@@ -514,12 +533,15 @@ def main(argv: list[str] | None = None) -> int:
             per_level = {int(k): (v["success"], v["E_v"]) for k, v in results["cells"][terrain].items()}
             results["l_ter"][terrain] = M.terrain_level(per_level)
         if args.mixed_course:
-            results["mixed_course"] = mixed_course(args.policy, args.mixed_course, args.seed + 3, args.mixed_level, writer)
+            results["mixed_course"] = mixed_course(
+                args.policy, args.mixed_course, args.seed + 3, args.mixed_level, writer, args.goal_orientation
+            )
     finally:
         if writer is not None:
             writer.close()
     rows = []
-    where = {"terrain": args.workspace_terrain, "level": args.workspace_level, "suite": args.suite}
+    where = {"terrain": args.workspace_terrain, "level": args.workspace_level, "suite": args.suite,
+             "goal_orientation": args.goal_orientation}  # fmt: skip
     if args.workspace:
         for key, mode, seed in (("V_w_s", "standing", args.seed), ("V_w_w", "walking", args.seed + 1)):
             rows += (new := reach_test(args.policy, args.targets, seed, mode, **where))

@@ -23,9 +23,9 @@ def test_base_commands_cover_the_ranges_with_a_share_standing():
     assert moving[:, 0].min() < -0.75 and moving[:, 1].max() > 0.55  # uniform over the whole range
 
 
-def _sampler(mode, height=-10.0):
+def _sampler(mode, height=-10.0, orientation="outward"):
     _, model = course_and_model("flat", 0)
-    return C.EEGoalSampler(mode, lambda x, y: height, ArmKinematics(model))
+    return C.EEGoalSampler(mode, lambda x, y: height, ArmKinematics(model), orientation=orientation)
 
 
 def test_fcp_goals_are_spherical_around_the_centre_of_s():
@@ -51,6 +51,24 @@ def test_fcp_goals_are_spherical_around_the_centre_of_s():
         assert abs(delta.mean()) < 0.03  # centred on the outward direction
     # p_c: the shoulder at the nominal stance, above the FCP
     assert C.SPHERE_CENTRE_IN_G[2] == pytest.approx(NOMINAL_HEIGHT + 0.085 + 0.1035)
+
+
+def test_the_papers_goal_orientations_are_uniform_rpy_in_s():
+    """--goal-orientation paper: roll, pitch and yaw each U(-pi/2, pi/2) in S, whatever the
+    goal's direction (the outward default keeps them within 0.5 rad of it)."""
+    sampler = _sampler("fcp", orientation="paper")
+    rng = np.random.default_rng(2)
+    eye, zero = np.eye(3), np.zeros(3)
+    rpys = np.array([
+        rpy_from_mat(mat_from_quat(sampler.sample(rng, zero, eye, np.array([0, 0, NOMINAL_HEIGHT]), eye, np.ones(3), eye).end_quat))
+        for _ in range(2000)
+    ])  # fmt: skip
+    assert np.abs(rpys).max() <= np.pi / 2 + 1e-9
+    for axis in range(3):
+        assert np.abs(rpys[:, axis]).max() > 1.5 and abs(rpys[:, axis].mean()) < 0.1
+        assert 0.2 < np.mean(np.abs(rpys[:, axis]) > np.pi / 4) < 0.8  # spread over the range, not near 0
+    with pytest.raises(ValueError, match="goal_orientation 'up' is unknown; allowed: outward, paper"):
+        _sampler("fcp", orientation="up")
 
 
 def test_sampling_frame_s_is_g_translated_by_p_c():

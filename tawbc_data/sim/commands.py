@@ -48,6 +48,11 @@ EE_L_RANGE = (0.4, 0.8)  # m
 EE_P_RANGE = (-np.pi / 3, np.pi / 4)  # rad, elevation
 EE_Y_RANGE = (-1.2, 1.2)  # rad, azimuth
 EE_DELTA_RPY_RANGE = (-0.5, 0.5)  # rad, each of roll, pitch, yaw, about the pointing-outward orientation
+EE_PAPER_RPY_RANGE = (-np.pi / 2, np.pi / 2)  # rad, each of roll, pitch, yaw in S: the paper's Training Details
+# "outward" (default): the EE points outward along the goal's direction, turned by EE_DELTA_RPY_RANGE
+# (VBC's construction); "paper": rpy each in EE_PAPER_RPY_RANGE in S, as printed, which puts most
+# goals out of the Z1's reach from this trunk (README, "Choices")
+GOAL_ORIENTATIONS: tuple[str, ...] = ("outward", "paper")
 EE_GOAL_INTERVAL = 3.0  # s, T_i
 GOAL_MODES: tuple[str, ...] = ("fcp", "base", "arm_config")
 
@@ -180,11 +185,15 @@ def collides_with_trunk(p_base: np.ndarray, margin: float = GOAL_CLEARANCE) -> b
 class EEGoalSampler:
     """Draws EE goals in one of ``GOAL_MODES``, rejecting terrain and trunk collisions."""
 
-    def __init__(self, mode: str, height_fn, arm, interval: float = EE_GOAL_INTERVAL):
-        """``arm``: the model's ``ArmKinematics`` (forward kinematics, self-contact check)."""
+    def __init__(self, mode: str, height_fn, arm, interval: float = EE_GOAL_INTERVAL, orientation: str = "outward"):
+        """``arm``: the model's ``ArmKinematics`` (forward kinematics, self-contact check);
+        ``orientation``: one of ``GOAL_ORIENTATIONS`` (the sphere modes)."""
         if mode not in GOAL_MODES:
             raise ValueError(f"goal_sampling {mode!r} is unknown; allowed: {', '.join(GOAL_MODES)}")
+        if orientation not in GOAL_ORIENTATIONS:
+            raise ValueError(f"goal_orientation {orientation!r} is unknown; allowed: {', '.join(GOAL_ORIENTATIONS)}")
         self.mode, self.height_fn, self.arm, self.interval = mode, height_fn, arm, interval
+        self.orientation = orientation
         self.frame = "G" if mode == "fcp" else "B"
         lo = np.array([R.ARM_SAMPLE_RANGE[j][0] for j in R.ARM_JOINTS])
         hi = np.array([R.ARM_SAMPLE_RANGE[j][1] for j in R.ARM_JOINTS])
@@ -198,6 +207,8 @@ class EEGoalSampler:
             return None if self.arm.touches_body(q) else self.arm.fk_in_base(q)
         centre = SPHERE_CENTRE_IN_G if self.mode == "fcp" else SHOULDER_IN_BASE
         l, p, y = rng.uniform(*EE_L_RANGE), rng.uniform(*EE_P_RANGE), rng.uniform(*EE_Y_RANGE)
+        if self.orientation == "paper":
+            return centre + spherical_offset(l, p, y), mat_from_rpy(*rng.uniform(*EE_PAPER_RPY_RANGE, 3))
         return centre + spherical_offset(l, p, y), goal_orientation(p, y, rng.uniform(*EE_DELTA_RPY_RANGE, 3))
 
     def collides(self, pos_w, rot_w, base_pos, base_rot) -> bool:

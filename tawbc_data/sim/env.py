@@ -39,6 +39,7 @@ from tawbc_data.sim.commands import (
     BASE_COMMAND_INTERVAL,
     EE_GOAL_INTERVAL,
     GOAL_MODES,
+    GOAL_ORIENTATIONS,
     STANDING_SHARE,
     BaseCommand,
     EEGoal,
@@ -77,6 +78,7 @@ class EnvConfig:
     level: int | None = None  # tile level; on the course, restricts spawning to one level
     seed: int = 0  # terrain layout seed (episodes are seeded by reset(seed=...))
     goal_sampling: str = "fcp"  # one of commands.GOAL_MODES
+    goal_orientation: str = "outward"  # one of commands.GOAL_ORIENTATIONS
     domain_randomization: bool = True
     episode_length_s: float = 20.0
     exteroception: str = "rings"  # "rings" (foot-centric) or "grid" (base-centric, ablation b)
@@ -97,6 +99,9 @@ class EnvConfig:
             raise ValueError(f"seed {self.seed!r} is out of range; allowed: an integer >= 0")
         if self.goal_sampling not in GOAL_MODES:
             raise ValueError(f"goal_sampling {self.goal_sampling!r} is unknown; allowed: {', '.join(GOAL_MODES)}")
+        if self.goal_orientation not in GOAL_ORIENTATIONS:
+            allowed = ", ".join(GOAL_ORIENTATIONS)
+            raise ValueError(f"goal_orientation {self.goal_orientation!r} is unknown; allowed: {allowed}")
         if not isinstance(self.domain_randomization, bool):
             raise ValueError(f"domain_randomization {self.domain_randomization!r} is invalid; allowed: True or False")
         for name, lo, hi in (
@@ -219,7 +224,9 @@ class B2Z1Env(gym.Env):
                 "extero": gym.spaces.Box(-np.inf, np.inf, extero_shape, np.float32),
             }
         )
-        self.goal_sampler = EEGoalSampler(self.config.goal_sampling, self.course.height, self.arm, self.config.ee_goal_interval_s)
+        self.goal_sampler = EEGoalSampler(
+            self.config.goal_sampling, self.course.height, self.arm, self.config.ee_goal_interval_s, self.config.goal_orientation
+        )
         self.max_steps = round(self.config.episode_length_s / CONTROL_DT)
         self._spawn_tiles = [
             t

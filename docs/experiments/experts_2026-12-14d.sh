@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# The experts after the trot's command rate limit and swing rules (commit 320dee4), on the
+# held-out seeds of experts_2026-12-14c.sh: pi_s on quasi-level ground (20 episodes per flat
+# level, 10 EE targets per episode), pi_l on the whole course and BL+IK on the stairs (4
+# targets per episode, as before). The reach tests and bottle grasps (standing) were not
+# rerun. From the repository root; about 25 minutes on one core.
+set -euo pipefail
+B=${B:-.venv/bin}
+E=${E:-runs/experts_e}
+mkdir -p $E
+common="--levels 0-9 --episodes 20 --targets-per-episode 4 --seed 1200000"
+$B/tawbc-eval --policy loco --terrain mix $common --out $E/loco > $E/loco.log 2>&1
+$B/tawbc-eval --policy wbc --terrain flat --levels 0-9 --episodes 20 --seed 1200000 --out $E/wbc_flat10 > $E/wbc_flat10.log 2>&1
+$B/tawbc-eval --policy blind-loco --terrain stairs_up $common --out $E/blind-loco-up > $E/blup.log 2>&1
+$B/tawbc-eval --policy blind-loco --terrain stairs_down $common --out $E/blind-loco-down > $E/bldown.log 2>&1
