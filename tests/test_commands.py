@@ -59,10 +59,9 @@ def test_the_papers_goal_orientations_are_uniform_rpy_in_s():
     sampler = _sampler("fcp", orientation="paper")
     rng = np.random.default_rng(2)
     eye, zero = np.eye(3), np.zeros(3)
-    rpys = np.array([
-        rpy_from_mat(mat_from_quat(sampler.sample(rng, zero, eye, np.array([0, 0, NOMINAL_HEIGHT]), eye, np.ones(3), eye).end_quat))
-        for _ in range(2000)
-    ])  # fmt: skip
+    base_pos = np.array([0, 0, NOMINAL_HEIGHT])
+    goals = [sampler.sample(rng, zero, eye, base_pos, eye, np.ones(3), eye) for _ in range(2000)]
+    rpys = np.array([rpy_from_mat(mat_from_quat(goal.end_quat)) for goal in goals])
     assert np.abs(rpys).max() <= np.pi / 2 + 1e-9
     for axis in range(3):
         assert np.abs(rpys[:, axis]).max() > 1.5 and abs(rpys[:, axis].mean()) < 0.1

@@ -125,8 +125,8 @@ def test_stopping_mid_stride_lands_the_swinging_feet_first_and_starting_waits_fo
     while not swinging.any():
         swinging, _ = step((0.15, 0.0))
     swinging_at_stop = swinging.copy()
-    # the swinging feet swing on until the gait sets them down (the rate limit brings v_x to
-    # zero within 6 steps, and the trot may step in place after that)
+    # the swinging feet swing on until the gait sets them down (the trot may step in place
+    # after that)
     gait_swing = swinging_at_stop
     while gait_swing[swinging_at_stop].all():
         swinging, gait_swing = step((0.0, 0.0))

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The experts after the trot's command rate limit and swing rules (commit 320dee4), on the
+# The experts after the trot's swing rules (and, at 37356e2, its command rate limit), on the
 # held-out seeds of experts_2026-12-14c.sh: pi_s on quasi-level ground (20 episodes per flat
 # level, 10 EE targets per episode), pi_l on the whole course and BL+IK on the stairs (4
 # targets per episode, as before). The reach tests and bottle grasps (standing) were not

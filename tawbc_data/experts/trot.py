@@ -74,8 +74,6 @@ class TrotParams:
     set_down_under_foot: bool = True  # the last third of a swing aims at the ground under the foot itself
     posture_rate: float = 0.12  # m/s: how fast the trot follows a change of the posture's height
     posture_rate_angle: float = 0.5  # rad/s: ... and of its pitch and roll
-    cmd_accel: float = 5.0  # m/s^2: how fast the trot follows a change of the commanded v_x
-    cmd_yaw_accel: float = 5.0  # rad/s^2: ... and of the commanded yaw rate
     late_start: float = 0.15  # share of a swing past which a foot waits for its next swing to start
 
 
@@ -111,7 +109,6 @@ class Trot:
         self._started = np.zeros(1, dtype=np.bool_)
         self._restep_left = np.zeros(1, dtype=np.int64)  # control steps left of a step in place
         self._posture: np.ndarray | None = None  # the posture followed: the asked one, rate-limited
-        self._command: np.ndarray | None = None  # the base command followed: the observed one, rate-limited
 
     def _follow(self, posture: BodyPosture) -> np.ndarray:
         """Rate-limit posture changes (a memory of the observed EE commands the posture comes
@@ -126,18 +123,6 @@ class Trot:
             self._posture[i] += min(max(a - self._posture[i], -step), step)
         return self._posture
 
-    def _follow_command(self, command: np.ndarray) -> np.ndarray:
-        """Rate-limit base-command changes (a memory of the observed commands): a jump, as at
-        each of the env's draws, moves the footholds of the swinging feet by up to half a
-        metre mid-swing. A standing command is reached the same way, so the trot slows
-        down before it stands."""
-        if self._command is None:  # from rest, where the env starts the robot
-            self._command = np.zeros(2)
-        for i, rate in enumerate((self.params.cmd_accel, self.params.cmd_yaw_accel)):  # plain floats
-            step = rate * CONTROL_DT
-            self._command[i] += min(max(command[i] - self._command[i], -step), step)
-        return self._command
-
     def targets(self, priv: dict, command: np.ndarray, phase: float, posture: BodyPosture, q_leg: np.ndarray) -> np.ndarray:
         """12 leg joint targets (rad) for this control step."""
         return _trot_step(
@@ -148,7 +133,7 @@ class Trot:
             np.asarray(priv["foot_pos"], np.float64),
             np.asarray(priv["contact"], np.bool_),
             float(priv.get("payload", 0.0)),
-            self._follow_command(np.asarray(command, np.float64)),
+            np.asarray(command, np.float64),
             float(phase),
             self._follow(posture),
             np.ascontiguousarray(q_leg, np.float64),
