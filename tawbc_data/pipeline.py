@@ -31,7 +31,7 @@ class Scale:
     loco_episodes: int = 48
     episode_s: float = 20.0
     epochs: int = 30
-    dagger_rounds: int = 1
+    dagger_rounds: int = 2  # one left the student falling in 38 % of its episodes (docs/RESULTS.md)
     dagger_episodes: int = 12
     round_epochs: int = 10
     eval_episodes: int = 2  # per terrain type and level
