@@ -31,8 +31,8 @@ def walk(env: B2Z1Env, params: TrotParams, v_x: float, yaw: float, seed: int, se
     obs, info = env.reset(seed=seed, options={"spawn": (0.0, 0.0, yaw)})
     env.set_base_command(BaseCommand(v_x, 0.0))
     trot = Trot(env.course, params)
-    leg_geoms = {i for i in range(env.model.ngeom)
-                 if any(p in (mujoco.mj_id2name(env.model, mujoco.mjtObj.mjOBJ_GEOM, i) or "") for p in ("calf", "thigh"))}  # fmt: skip
+    names = [mujoco.mj_id2name(env.model, mujoco.mjtObj.mjOBJ_GEOM, i) or "" for i in range(env.model.ngeom)]
+    leg_geoms = {i for i, name in enumerate(names) if "calf" in name or "thigh" in name}
     terrain_body = 0  # world: the terrain geoms hang on it
     vel, shin, fell = [], 0, False
     for t in range(round(seconds / CONTROL_DT)):
