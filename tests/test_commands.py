@@ -85,52 +85,62 @@ def test_sampling_frame_s_is_g_translated_by_p_c():
     assert 0.4 - 1e-9 <= np.linalg.norm(in_s) <= 0.8 + 1e-9
 
 
-def test_goal_velocity_is_the_interpolation_rate_and_zero_once_reached():
+def test_goal_velocity_is_the_rate_along_the_path_and_zero_once_reached():
     eye = quat_from_mat(np.eye(3))
-    goal = C.EEGoal("G", np.zeros(3), eye, np.array([0.4, 0.0, 0.2]), eye, 2.0, hold=1.0)
-    np.testing.assert_allclose(goal.velocity(), [0.2, 0.0, 0.1])
-    before = goal.pose()[0]
-    goal.advance(0.02)
-    np.testing.assert_allclose((goal.pose()[0] - before) / 0.02, goal.velocity())
+    centre = np.array([0.1, 0.0, 0.7])
+    goal = C.EEGoal("G", np.array([0.5, -0.3, 0.6]), eye, np.array([0.2, 0.5, 0.4]), eye, 2.0, centre, hold=1.0)
+    for _ in range(3):
+        goal.advance(0.4)
+        before, rate = goal.pose()[0], goal.velocity()
+        goal.advance(1e-4)
+        np.testing.assert_allclose((goal.pose()[0] - before) / 1e-4, rate, atol=1e-3)
+        goal.elapsed -= 1e-4
     goal.advance(2.0)  # in the hold
     np.testing.assert_allclose(goal.velocity(), 0.0)
 
 
-def test_interpolation_moves_from_the_current_pose_to_the_goal():
+def test_interpolation_moves_on_the_sphere_from_the_current_pose_to_the_goal():
+    """VBC's interpolation: (l, p, y) about the centre go linearly, so a path between two goals
+    either side of the centre goes round it, where a straight line would cut through (the
+    trunk, in the robot's case); the yaw takes the short way round."""
     start_rot, end_rot = mat_from_rpy(0.0, 0.0, 0.0), mat_from_rpy(0.0, 0.0, 1.0)
-
-    goal = C.EEGoal("G", np.zeros(3), quat_from_mat(start_rot), np.array([0.4, 0.0, 0.2]), quat_from_mat(end_rot), 2.0)
+    centre = np.array([0.1, 0.0, 0.7])
+    start, end = centre + C.spherical_offset(0.4, 0.2, 1.0), centre + C.spherical_offset(0.6, -0.4, -1.0)
+    goal = C.EEGoal("G", start, quat_from_mat(start_rot), end, quat_from_mat(end_rot), 2.0, centre)
     pos, rot = goal.pose()
-    np.testing.assert_allclose(pos, 0.0)
+    np.testing.assert_allclose(pos, start, atol=1e-12)
     np.testing.assert_allclose(rot, start_rot, atol=1e-12)
     goal.advance(1.0)
     pos, rot = goal.pose()
-    np.testing.assert_allclose(pos, [0.2, 0.0, 0.1])
+    np.testing.assert_allclose(pos, centre + C.spherical_offset(0.5, -0.1, 0.0), atol=1e-12)
+    assert np.linalg.norm(pos - centre) > np.linalg.norm((start + end) / 2 - centre) + 0.2
     assert geodesic_angle(rot, start_rot) == pytest.approx(0.5)
     goal.advance(5.0)
     pos, rot = goal.pose()
     assert goal.done
-    np.testing.assert_allclose(pos, [0.4, 0.0, 0.2])
+    np.testing.assert_allclose(pos, end, atol=1e-12)
     np.testing.assert_allclose(rot, end_rot, atol=1e-12)
+    behind = C.EEGoal("G", centre + C.spherical_offset(0.5, 0.0, 3.0), eye4 := quat_from_mat(np.eye(3)),
+                      centre + C.spherical_offset(0.5, 0.0, -3.0), eye4, 1.0, centre)  # fmt: skip
+    behind.advance(0.5)
+    np.testing.assert_allclose(behind.pose()[0], centre + C.spherical_offset(0.5, 0.0, np.pi), atol=1e-12)
 
 
-def test_goals_colliding_with_terrain_or_trunk_are_rejected():
-    course, model = course_and_model("stairs_down", 9)
-    sampler = C.EEGoalSampler("fcp", course.height, ArmKinematics(model))
-    rng = np.random.default_rng(2)
-    base_pos = np.array([0.9, 0.0, course.height(0.9, 0.0) + NOMINAL_HEIGHT])  # at the platform edge
-    base_rot = mat_from_rpy(0.0, 0.3, 0.0)
-    g_pos, g_rot = ground_frame(np.array([0.0, 0.0, 1.0]), -course.height(0.0, 0.0), base_pos, base_rot)
-    for _ in range(300):
-        goal = sampler.sample(rng, g_pos, g_rot, base_pos, base_rot, base_pos, base_rot)
-        pos_w, rot_w = g_pos + g_rot @ goal.end_pos, g_rot @ mat_from_quat(goal.end_quat)
-        assert not sampler.collides(pos_w, rot_w, base_pos, base_rot)
-        for p in (pos_w, pos_w - C.WRIST_TO_EE * rot_w[:, 0]):
-            assert p[2] >= course.height(p[0], p[1]) + C.GOAL_CLEARANCE
-    assert sampler.rejected > 0  # low goals beyond the edge hit the steps
-    assert C.collides_with_trunk(np.array([0.2, 0.1, 0.05]))
-    assert C.collides_with_trunk(np.array([0.342, 0.0, 0.25]))  # above the lidar, inside the margin
-    assert not C.collides_with_trunk(np.array([0.6, 0.0, 0.2]))
+def test_goals_whose_path_cuts_through_the_trunk_are_rejected():
+    course, model = course_and_model("flat", 0)
+    sampler = C.EEGoalSampler("base", course.height, ArmKinematics(model))
+    base_pos, base_rot = np.array([0.0, 0.0, NOMINAL_HEIGHT]), np.eye(3)
+    ends = []  # low, front left and front right, pointing outward
+    for yaw in (1.4, -1.4):
+        pos, rot = C.SHOULDER_IN_BASE + C.spherical_offset(0.75, -0.3, yaw), C.goal_orientation(-0.3, yaw, np.zeros(3))
+        assert not sampler.collides(base_pos + pos, rot, base_pos, base_rot)
+        ends += [pos, quat_from_mat(rot)]
+    assert C.collides_with_trunk((ends[0] + ends[2]) / 2)  # the straight line cuts the trunk's front
+    # about the shoulder the path goes round the front, clear of it; about a centre far behind
+    # it is nearly the straight line
+    assert not sampler.path_collides(*ends, base_pos, base_rot, base_pos, base_rot)
+    sampler.centre = np.array([-20.0, 0.0, C.SHOULDER_IN_BASE[2]])
+    assert sampler.path_collides(*ends, base_pos, base_rot, base_pos, base_rot)
 
 
 def test_fcp_goals_stay_put_when_the_base_pitches_and_base_frame_goals_do_not():
@@ -138,7 +148,7 @@ def test_fcp_goals_stay_put_when_the_base_pitches_and_base_frame_goals_do_not():
     normal, offset = np.array([0.0, 0.0, 1.0]), 0.0
     goal_pos, goal_rot = np.array([0.7, 0.1, 0.3]), np.eye(3)
 
-    goal = C.EEGoal("G", goal_pos, quat_from_mat(goal_rot), goal_pos, quat_from_mat(goal_rot), 1.0)
+    goal = C.EEGoal("G", goal_pos, quat_from_mat(goal_rot), goal_pos, quat_from_mat(goal_rot), 1.0, C.SPHERE_CENTRE_IN_G)
     world = []
     for pitch, height in ((0.0, 0.54), (0.5, 0.40), (-0.3, 0.6)):
         base_pos, base_rot = np.array([0.0, 0.0, height]), mat_from_rpy(0.1, pitch, 0.4)

@@ -20,12 +20,16 @@ EE goal, by mode:
   configuration within ``robot.ARM_SAMPLE_RANGE`` that keeps the arm off the trunk, head
   and lidar.
 
-A goal is drawn every T_i s; candidates whose EE point or wrist is within 5 cm of the
-terrain or of the trunk are rejected and redrawn. Over the interval the command moves
-from the EE pose at the draw to the goal, p_cmd(t) = (1 - t/T_i) p_cur + (t/T_i) p_end
-(orientation by slerp). The paper's eq. (5) prints the two weights the other way round,
-which would jump to the goal and drift back; we follow the text ("interpolated with the
-current pose") and Deep WBC / VBC, which it cites.
+A goal is drawn every T_i s. Over the interval the command moves from the EE pose at the
+draw to the goal, p_cmd(t) = (1 - t/T_i) p_cur + (t/T_i) p_end, with p in spherical
+coordinates (l, p, y) about the sphere centre (the orientation by slerp), as VBC, which
+the paper follows here, interpolates: a straight line between two goals on either side
+cuts across the trunk and the lidar, where the arm cannot go (docs/RESULTS.md, "EE goals
+interpolated on the sphere"). The paper's eq. (5) prints the two weights the other way
+round, which would jump to the goal and drift back; we follow the text ("interpolated with
+the current pose") and Deep WBC / VBC. A candidate is rejected and redrawn when the EE
+point or the wrist comes within 5 cm of the terrain or of the trunk at the goal or at any
+of ``PATH_CHECKS`` points along the way there (VBC checks the path too).
 """
 
 from __future__ import annotations
@@ -59,6 +63,7 @@ GOAL_MODES: tuple[str, ...] = ("fcp", "base", "arm_config")
 SHOULDER_IN_BASE = np.array([R.ARM_MOUNT[0], R.ARM_MOUNT[1], R.ARM_MOUNT[2] + R.SHOULDER_HEIGHT])
 SPHERE_CENTRE_IN_G = SHOULDER_IN_BASE + np.array([0.0, 0.0, NOMINAL_HEIGHT])  # p_c
 GOAL_CLEARANCE = 0.05  # m from terrain and trunk
+PATH_CHECKS = 10  # points of the path to a candidate goal checked for collisions (the goal is the last)
 MAX_GOAL_TRIES = 100
 WRIST_TO_EE = R.EE_OFFSET_FROM_JOINT6
 ARM_MOUNT = np.array(R.ARM_MOUNT, dtype=np.float64)
@@ -91,7 +96,8 @@ def sample_base_command(rng: np.random.Generator, standing_share: float = STANDI
 
 @dataclass
 class EEGoal:
-    """A goal being interpolated, expressed in its frame ('G' or 'B')."""
+    """A goal being interpolated, expressed in its frame ('G' or 'B'), on the sphere about
+    ``centre`` (same frame): the sampling sphere's centre, or the shoulder."""
 
     frame: str
     start_pos: np.ndarray
@@ -99,6 +105,7 @@ class EEGoal:
     end_pos: np.ndarray
     end_quat: np.ndarray
     duration: float  # of the interpolation
+    centre: np.ndarray
     elapsed: float = 0.0
     hold: float = 0.0  # s the goal is held after the interpolation (reach tests)
 
@@ -114,15 +121,15 @@ class EEGoal:
         return min(self.elapsed / self.duration, 1.0)
 
     def velocity(self) -> np.ndarray:
-        """Rate of the commanded position in the goal's frame (m/s): constant over the
+        """Rate of the commanded position in the goal's frame (m/s) along the spherical
         interpolation, zero once it is done."""
         if self.elapsed >= self.duration - 1e-9:
             return np.zeros(3)
-        return (self.end_pos - self.start_pos) / self.duration
+        return path_velocity(self.start_pos, self.end_pos, self.centre, self.progress) / self.duration
 
     def pose(self) -> tuple[np.ndarray, np.ndarray]:
         """Commanded (position, rotation matrix) in the goal's frame now."""
-        return interpolate_pose(self.start_pos, self.start_quat, self.end_pos, self.end_quat, self.progress)
+        return interpolate_pose(self.start_pos, self.start_quat, self.end_pos, self.end_quat, self.centre, self.progress)
 
     def command(self, frame_pos, frame_rot, base_pos, base_rot):
         """The command now: (position, rotation) in the world, and the 6-D pose in the
@@ -132,6 +139,7 @@ class EEGoal:
             self.start_quat,
             self.end_pos,
             self.end_quat,
+            self.centre,
             self.progress,
             frame_pos,
             frame_rot,
@@ -141,15 +149,59 @@ class EEGoal:
         )
 
 
-@numba.njit(cache=True)
-def interpolate_pose(start_pos, start_quat, end_pos, end_quat, s):
-    """(1 - s) start + s end for the position, slerp for the orientation."""
-    return (1.0 - s) * start_pos + s * end_pos, mat_from_quat(slerp(start_quat, end_quat, s))
+MIN_RADIUS = 1e-6  # m: a path end this close to the centre has no direction; the path is a straight line
 
 
 @numba.njit(cache=True)
-def goal_command(start_pos, start_quat, end_pos, end_quat, s, frame_pos, frame_rot, base_pos, base_rot, mount):
-    pos, rot = interpolate_pose(start_pos, start_quat, end_pos, end_quat, s)
+def _spherical(v):
+    l = np.sqrt(np.sum(v * v))
+    return l, np.arcsin(min(max(v[2] / max(l, MIN_RADIUS), -1.0), 1.0)), np.arctan2(v[1], v[0])
+
+
+@numba.njit(cache=True)
+def _path_coordinates(start_pos, end_pos, centre):
+    """(l, p, y) of the start and the change to the end, the yaw the short way round;
+    False where an end sits on the centre (then the path is a straight line)."""
+    l0, p0, y0 = _spherical(start_pos - centre)
+    l1, p1, y1 = _spherical(end_pos - centre)
+    dy = (y1 - y0 + np.pi) % (2.0 * np.pi) - np.pi
+    return np.array([l0, p0, y0]), np.array([l1 - l0, p1 - p0, dy]), min(l0, l1) > MIN_RADIUS
+
+
+@numba.njit(cache=True)
+def interpolate_position(start_pos, end_pos, centre, s):
+    """The point a share ``s`` along the path: (1 - s) start + s end in (l, p, y) about ``centre``."""
+    a, d, spherical = _path_coordinates(start_pos, end_pos, centre)
+    if not spherical:
+        return (1.0 - s) * start_pos + s * end_pos
+    l, p, y = a + s * d
+    return centre + l * np.array([np.cos(p) * np.cos(y), np.cos(p) * np.sin(y), np.sin(p)])
+
+
+@numba.njit(cache=True)
+def path_velocity(start_pos, end_pos, centre, s):
+    """d(position)/ds of ``interpolate_position`` (m per unit of s)."""
+    a, d, spherical = _path_coordinates(start_pos, end_pos, centre)
+    if not spherical:
+        return end_pos - start_pos
+    l, p, y = a + s * d
+    cp, sp, cy, sy = np.cos(p), np.sin(p), np.cos(y), np.sin(y)
+    return (
+        d[0] * np.array([cp * cy, cp * sy, sp])
+        + d[1] * l * np.array([-sp * cy, -sp * sy, cp])
+        + d[2] * l * np.array([-cp * sy, cp * cy, 0.0])
+    )
+
+
+@numba.njit(cache=True)
+def interpolate_pose(start_pos, start_quat, end_pos, end_quat, centre, s):
+    """``interpolate_position`` for the position, slerp for the orientation."""
+    return interpolate_position(start_pos, end_pos, centre, s), mat_from_quat(slerp(start_quat, end_quat, s))
+
+
+@numba.njit(cache=True)
+def goal_command(start_pos, start_quat, end_pos, end_quat, centre, s, frame_pos, frame_rot, base_pos, base_rot, mount):
+    pos, rot = interpolate_pose(start_pos, start_quat, end_pos, end_quat, centre, s)
     pos_w, rot_w = frame_pos + matvec3(frame_rot, pos), matmul3(frame_rot, rot)
     rot_t = base_rot.T.copy()
     cmd = np.empty(6)
@@ -195,6 +247,7 @@ class EEGoalSampler:
         self.mode, self.height_fn, self.arm, self.interval = mode, height_fn, arm, interval
         self.orientation = orientation
         self.frame = "G" if mode == "fcp" else "B"
+        self.centre = SPHERE_CENTRE_IN_G if mode == "fcp" else SHOULDER_IN_BASE  # of the sphere, in the frame
         lo = np.array([R.ARM_SAMPLE_RANGE[j][0] for j in R.ARM_JOINTS])
         hi = np.array([R.ARM_SAMPLE_RANGE[j][1] for j in R.ARM_JOINTS])
         self._arm_range = (lo, hi)
@@ -205,11 +258,10 @@ class EEGoalSampler:
         if self.mode == "arm_config":  # a configuration that keeps the arm off the robot's body
             q = rng.uniform(*self._arm_range)
             return None if self.arm.touches_body(q) else self.arm.fk_in_base(q)
-        centre = SPHERE_CENTRE_IN_G if self.mode == "fcp" else SHOULDER_IN_BASE
         l, p, y = rng.uniform(*EE_L_RANGE), rng.uniform(*EE_P_RANGE), rng.uniform(*EE_Y_RANGE)
         if self.orientation == "paper":
-            return centre + spherical_offset(l, p, y), mat_from_rpy(*rng.uniform(*EE_PAPER_RPY_RANGE, 3))
-        return centre + spherical_offset(l, p, y), goal_orientation(p, y, rng.uniform(*EE_DELTA_RPY_RANGE, 3))
+            return self.centre + spherical_offset(l, p, y), mat_from_rpy(*rng.uniform(*EE_PAPER_RPY_RANGE, 3))
+        return self.centre + spherical_offset(l, p, y), goal_orientation(p, y, rng.uniform(*EE_DELTA_RPY_RANGE, 3))
 
     def collides(self, pos_w, rot_w, base_pos, base_rot) -> bool:
         wrist_w = pos_w - WRIST_TO_EE * rot_w[:, 0]
@@ -220,19 +272,32 @@ class EEGoalSampler:
                 return True
         return False
 
+    def path_collides(self, start_pos, start_quat, end_pos, end_quat, frame_pos, frame_rot, base_pos, base_rot) -> bool:
+        """Does the interpolated path (poses in the frame) collide at any of its ``PATH_CHECKS``
+        points after the start? From a start that collides itself (the arm pressed against
+        something) only the goal is checked, so that the arm can always move away."""
+        start_w = frame_pos + frame_rot @ start_pos, frame_rot @ mat_from_quat(start_quat)
+        points = range(1, PATH_CHECKS + 1) if not self.collides(*start_w, base_pos, base_rot) else (PATH_CHECKS,)
+        for k in points:
+            pos, rot = interpolate_pose(start_pos, start_quat, end_pos, end_quat, self.centre, k / PATH_CHECKS)
+            if self.collides(frame_pos + frame_rot @ pos, frame_rot @ rot, base_pos, base_rot):
+                return True
+        return False
+
     def sample(self, rng, frame_pos, frame_rot, base_pos, base_rot, ee_pos_w, ee_rot_w) -> EEGoal:
         """A new goal in the frame (frame_pos, frame_rot), starting from the current EE pose."""
+        start_pos = frame_rot.T @ (ee_pos_w - frame_pos)
+        start_quat = quat_from_mat(frame_rot.T @ ee_rot_w)
         for _ in range(MAX_GOAL_TRIES):
             candidate = self._candidate(rng)
             if candidate is not None:
                 pos, rot = candidate
-                if not self.collides(frame_pos + frame_rot @ pos, frame_rot @ rot, base_pos, base_rot):
+                quat = quat_from_mat(rot)
+                if not self.path_collides(start_pos, start_quat, pos, quat, frame_pos, frame_rot, base_pos, base_rot):
                     break
             self.rejected += 1
-        else:  # nothing collision-free drawn: hold the default arm pose
+        else:  # nothing collision-free drawn: back to the default arm pose
             home_pos, rot = self._home
             pos = base_rot @ home_pos + base_pos  # world
-            pos, rot = frame_rot.T @ (pos - frame_pos), frame_rot.T @ base_rot @ rot
-        start_pos = frame_rot.T @ (ee_pos_w - frame_pos)
-        start_rot = frame_rot.T @ ee_rot_w
-        return EEGoal(self.frame, start_pos, quat_from_mat(start_rot), pos, quat_from_mat(rot), self.interval)
+            pos, quat = frame_rot.T @ (pos - frame_pos), quat_from_mat(frame_rot.T @ base_rot @ rot)
+        return EEGoal(self.frame, start_pos, start_quat, pos, quat, self.interval, self.centre)

@@ -470,6 +470,7 @@ class B2Z1Env(gym.Env):
             frame_rot.T @ (np.asarray(pos_world, float) - frame_pos),
             quat_from_mat(frame_rot.T @ np.asarray(rot_world, float)),
             duration,
+            self.goal_sampler.centre,
             hold=hold,
         )
         self._sense_goal()
