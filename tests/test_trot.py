@@ -9,6 +9,7 @@ from tawbc_data.experts.trot import BodyPosture, Trot, TrotParams
 from tawbc_data.sim import robot as R
 from tawbc_data.sim.commands import BaseCommand
 from tawbc_data.sim.env import B2Z1Env, EnvConfig
+from tawbc_data.sim.leg_kinematics import foot_positions
 from tawbc_data.sim.observation import PROPRIO_SLICES
 
 
@@ -147,3 +148,22 @@ def test_stopping_mid_stride_lands_the_swinging_feet_first_and_starting_waits_fo
     waiting = gait_swing.copy()
     swinging, gait_swing = step((0.6, 0.0))
     assert waiting.any() and not swinging[waiting].any()
+
+
+@pytest.mark.parametrize(("params", "expected"), [(TrotParams(), 0.08 - 0.07 * 0.4), (TrotParams(push_per_friction=0.0), 0.0)])
+def test_the_stance_push_shrinks_with_the_foot_friction(params, expected):
+    """The desired base leads the actual by at most ``push_per_friction`` x mu (and
+    ``max_push``): the stance legs' horizontal force grows with the push, and on slippery
+    ground a full push slides the feet. Standing, with a large velocity error, the push is
+    saturated, so the stance feet sit that much further back in the base frame at mu = 1.2
+    than at mu = 0.4."""
+    env = B2Z1Env(EnvConfig(terrain="flat", level=0, domain_randomization=False))
+    obs, info = env.reset(seed=0)
+    q = obs["proprio"][PROPRIO_SLICES["q"]][:12].astype(np.float64)
+    feet = []
+    for friction in (1.2, 0.4):
+        backward = -3.0 * np.array([np.cos(env.yaw), np.sin(env.yaw), 0.0])  # m/s: the push is forward
+        priv = {**info, "friction": friction, "base_lin_vel": backward}
+        target = Trot(env.course, params).targets(priv, np.zeros(2), info["gait_phase"], BodyPosture(), q)
+        feet.append(foot_positions(target.reshape(4, 3)))
+    np.testing.assert_allclose(feet[1][:, 0] - feet[0][:, 0], expected, atol=0.004)

@@ -15,8 +15,10 @@ that it can label states another policy visited:
   ground); the desired base sits ``BodyPosture.height`` above it, pitched with it by
   ``TrotParams.terrain_pitch`` on top of the posture's own pitch and roll;
 - stance feet stay where they are in the world and are mapped into the desired base
-  frame, which leads the actual one by the commanded motion over a short horizon (the
-  push capped, with velocity damping): leg IK of those points moves the body; each
+  frame, which leads the actual one by the commanded motion over a short horizon (with
+  velocity damping; the push capped at ``max_push`` and at ``push_per_friction`` x the
+  foot friction, since the stance legs' horizontal force grows with it and a full push
+  slid the feet on slippery ground): leg IK of those points moves the body; each
   stance foot's weight share is folded into its targets as (J^T f) / Kp; a stance foot
   still in the air is pushed down until it finds the ground;
 - swing feet lift, move and set down toward a Raibert foothold (the hip's position at
@@ -75,6 +77,7 @@ class TrotParams:
     posture_rate: float = 0.12  # m/s: how fast the trot follows a change of the posture's height
     posture_rate_angle: float = 0.5  # rad/s: ... and of its pitch and roll
     late_start: float = 0.15  # share of a swing past which a foot waits for its next swing to start
+    push_per_friction: float = 0.07  # m of push per unit of foot friction, up to max_push (0: max_push at any friction)
 
 
 @dataclass
@@ -133,6 +136,7 @@ class Trot:
             np.asarray(priv["foot_pos"], np.float64),
             np.asarray(priv["contact"], np.bool_),
             float(priv.get("payload", 0.0)),
+            float(priv.get("friction", 1.0)),
             np.asarray(command, np.float64),
             float(phase),
             self._follow(posture),
@@ -156,7 +160,7 @@ _SWING_CLEARANCE, _RAIBERT, _MAX_PUSH, _LEAD = _P["swing_clearance"], _P["raiber
 _REF_GAIN, _YAW_GAIN, _YAW_DAMP, _VEL_DAMP = _P["ref_gain"], _P["yaw_gain"], _P["yaw_damping"], _P["vel_damping"]
 _XY_SLACK, _YAW_SLACK, _REACH_DOWN, _EDGE = _P["xy_slack"], _P["yaw_slack"], _P["reach_down"], _P["edge_margin"]
 _TERRAIN_PITCH, _SAMPLES, _RESTEP, _UNDER = _P["terrain_pitch"], _P["path_samples"], _P["restep"], _P["set_down_under_foot"]
-_LATE_START = _P["late_start"]
+_LATE_START, _PUSH_MU = _P["late_start"], _P["push_per_friction"]
 _ORDERED_SHIFTS = np.ascontiguousarray(EDGE_SHIFTS[EDGE_ORDER])
 _TOTAL_MASS = R.total_mass()
 _RESTEP_STEPS = round(GAIT_PERIOD / CONTROL_DT)  # control steps of one gait cycle
@@ -176,7 +180,7 @@ def _height1(x, y, course_args):
 
 
 @numba.njit(cache=True)
-def _trot_step(base_pos, base_quat, vel_w, ang_vel_b, feet_w, contact, payload, command, phase, posture, q_leg, p,
+def _trot_step(base_pos, base_quat, vel_w, ang_vel_b, feet_w, contact, payload, friction, command, phase, posture, q_leg, p,
                perceptive, course_args, ref, liftoff, touchdown, was_stance, started, restep_left):  # fmt: skip
     base_rot = mat_from_quat(base_quat)
     yaw = np.arctan2(base_rot[1, 0], base_rot[0, 0])
@@ -259,8 +263,9 @@ def _trot_step(base_pos, base_quat, vel_w, ang_vel_b, feet_w, contact, payload, 
                    - p[_VEL_DAMP] * (vel_w[i] - v_cmd[i]))  # fmt: skip
     px, py = lead[0] - base_pos[0], lead[1] - base_pos[1]
     n_push = np.hypot(px, py)
-    if n_push > p[_MAX_PUSH]:
-        lead[0], lead[1] = base_pos[0] + px * p[_MAX_PUSH] / n_push, base_pos[1] + py * p[_MAX_PUSH] / n_push
+    max_push = min(p[_MAX_PUSH], p[_PUSH_MU] * friction) if p[_PUSH_MU] > 0 else p[_MAX_PUSH]
+    if n_push > max_push:
+        lead[0], lead[1] = base_pos[0] + px * max_push / n_push, base_pos[1] + py * max_push / n_push
     yaw_rate = base_rot[2, 0] * ang_vel_b[0] + base_rot[2, 1] * ang_vel_b[1] + base_rot[2, 2] * ang_vel_b[2]
     des_yaw = yaw + command[1] * p[_LEAD] + p[_YAW_GAIN] * yaw_err - p[_YAW_DAMP] * (yaw_rate - command[1])
     normal, offset = fit_plane(touchdown)
