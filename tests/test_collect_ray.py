@@ -87,11 +87,11 @@ def test_ray_listens_on_loopback_only(local_ray):
 
 @pytest.mark.slow
 def test_ray_collection_survives_a_killed_worker(local_ray, small_dataset, tmp_path):
-    killed = []
+    killed, done = [], threading.Event()
 
     def kill_one_running_task():
-        deadline = time.time() + 60
-        while time.time() < deadline and not killed:
+        # no fixed deadline: on a loaded machine the workers can take a minute to start
+        while not done.is_set() and not killed:
             for pid in _ray_pids():
                 try:
                     title = Path(f"/proc/{pid}/cmdline").read_bytes()
@@ -106,8 +106,11 @@ def test_ray_collection_survives_a_killed_worker(local_ray, small_dataset, tmp_p
 
     killer = threading.Thread(target=kill_one_running_task)
     killer.start()
-    collect(CollectConfig(driver="wbc", **SMALL_RUN), tmp_path / "ds", episodes=3, ray_address="", progress=False)
-    killer.join()
+    try:
+        collect(CollectConfig(driver="wbc", **SMALL_RUN), tmp_path / "ds", episodes=3, ray_address="", progress=False)
+    finally:
+        done.set()
+        killer.join()
     assert killed, "no Ray worker was seen running an episode"
     got, want = load(tmp_path / "ds"), load(small_dataset)
     assert got.episode_length.tolist() == want.episode_length.tolist()  # no episode lost or duplicated
