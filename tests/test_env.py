@@ -12,8 +12,7 @@ import tawbc_data  # noqa: F401  (registers the env)
 from tawbc_data.sim import robot as R
 from tawbc_data.sim.commands import GOAL_MODES, BaseCommand
 from tawbc_data.sim.env import FRICTION_RANGE, MOTOR_STRENGTH_RANGE, PAYLOAD_RANGE, B2Z1Env, EnvConfig
-from tawbc_data.sim.gait import GAIT_PERIOD, phase_from_signal
-from tawbc_data.sim.mjcf import CONTROL_DT
+from tawbc_data.sim.gait import phase_from_signal
 from tawbc_data.sim.observation import PROPRIO_DIM, PROPRIO_SLICES
 from tawbc_data.sim.rewards import REWARD_WEIGHTS
 from tawbc_data.sim.terrain import TERRAIN_TYPES
@@ -238,18 +237,3 @@ def test_smoke_every_terrain_and_goal_mode(terrain, goal_sampling):
         if terminated or truncated:
             break
     assert obs["extero"].shape == ((200,) if exteroception == "grid" else (4, 50))
-
-
-def test_the_gait_clock_in_o_p_is_zero_under_a_standing_command_and_the_phase_runs_on(flat_env):
-    env = flat_env
-    env.reset(seed=4)
-    env.set_base_command(BaseCommand())
-    phases = []
-    for _ in range(5):
-        obs, *_, info = env.step(np.zeros(12))
-        np.testing.assert_array_equal(obs["proprio"][PROPRIO_SLICES["gait_clock"]], 0.0)
-        phases.append(info["gait_phase"])
-    np.testing.assert_allclose(np.diff(phases) % 1.0, CONTROL_DT / GAIT_PERIOD, atol=1e-9)
-    env.set_base_command(BaseCommand(0.0, 0.2))  # turning in place is walking
-    obs, *_, info = env.step(np.zeros(12))
-    assert phase_from_signal(obs["proprio"][PROPRIO_SLICES["gait_clock"]]) == pytest.approx(info["gait_phase"], abs=1e-5)

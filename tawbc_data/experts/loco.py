@@ -16,11 +16,13 @@ from tawbc_data.experts.protocol import ACTION_DIM, DEFAULT_STD_RAD, check_batch
 from tawbc_data.experts.trot import BodyPosture, Trot, TrotParams
 from tawbc_data.sim import robot as R
 from tawbc_data.sim.env import EnvConfig
+from tawbc_data.sim.gait import phase_from_signal
 from tawbc_data.sim.observation import PROPRIO_SLICES
 from tawbc_data.sim.terrain import Course
 
 _Q_LEGS = slice(PROPRIO_SLICES["q"].start, PROPRIO_SLICES["q"].start + 12)
 _BASE_CMD = PROPRIO_SLICES["base_cmd"]
+_CLOCK = PROPRIO_SLICES["gait_clock"]
 
 
 class LocoExpert:
@@ -54,7 +56,7 @@ class LocoExpert:
             row = {k: v[i] for k, v in obs.items()}
             proprio = row["proprio"].astype(np.float64)
             command = proprio[_BASE_CMD]
-            phase = float(info["gait_phase"])  # the env's clock (o^p's g_t hides it under a standing command)
+            phase = phase_from_signal(proprio[_CLOCK])  # the env's clock, as o^p carries it
             targets = trot.targets(info, command, phase, self.posture(row, info), proprio[_Q_LEGS])
             mean[i] = (targets - R.DEFAULT_LEG_Q) / self.action_scale
         return mean, np.broadcast_to(self.std, mean.shape).copy()

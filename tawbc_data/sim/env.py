@@ -502,7 +502,6 @@ class B2Z1Env(gym.Env):
             self.ee_cmd,
             self.contact,
             self.clock.phase,
-            self.base_command.standing,
         )
         return {"proprio": proprio, "extero": self.extero.astype(np.float32)}
 

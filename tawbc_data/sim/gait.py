@@ -3,11 +3,7 @@
 A trot: diagonal pairs (FL, RR) and (FR, RL) half a period apart, stance for the
 first half of each foot's cycle. g_t = [sin 2 pi phi_k for the four feet, cos 2 pi phi],
 so that one frame determines the phase. The clock runs at all times; under a standing
-command the desired contact is "all feet down" and o^p carries g_t = 0 (no timing to
-follow: with the clock in view a distilled student trotted in place under a standing
-command, docs/RESULTS.md), while the phase runs on in the privileged state
-(``info["gait_phase"]``) for the experts, which let a swing under way land and time a step
-in place by it.
+command the desired contact is "all feet down".
 """
 
 from __future__ import annotations
