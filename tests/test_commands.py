@@ -126,6 +126,25 @@ def test_interpolation_moves_on_the_sphere_from_the_current_pose_to_the_goal():
     np.testing.assert_allclose(behind.pose()[0], centre + C.spherical_offset(0.5, 0.0, np.pi), atol=1e-12)
 
 
+def test_goals_colliding_with_terrain_or_trunk_are_rejected():
+    course, model = course_and_model("stairs_down", 9)
+    sampler = C.EEGoalSampler("fcp", course.height, ArmKinematics(model))
+    rng = np.random.default_rng(2)
+    base_pos = np.array([0.9, 0.0, course.height(0.9, 0.0) + NOMINAL_HEIGHT])  # at the platform edge
+    base_rot = mat_from_rpy(0.0, 0.3, 0.0)
+    g_pos, g_rot = ground_frame(np.array([0.0, 0.0, 1.0]), -course.height(0.0, 0.0), base_pos, base_rot)
+    for _ in range(300):
+        goal = sampler.sample(rng, g_pos, g_rot, base_pos, base_rot, base_pos, base_rot)
+        pos_w, rot_w = g_pos + g_rot @ goal.end_pos, g_rot @ mat_from_quat(goal.end_quat)
+        assert not sampler.collides(pos_w, rot_w, base_pos, base_rot)
+        for p in (pos_w, pos_w - C.WRIST_TO_EE * rot_w[:, 0]):
+            assert p[2] >= course.height(p[0], p[1]) + C.GOAL_CLEARANCE
+    assert sampler.rejected > 0  # low goals beyond the edge hit the steps
+    assert C.collides_with_trunk(np.array([0.2, 0.1, 0.05]))
+    assert C.collides_with_trunk(np.array([0.342, 0.0, 0.25]))  # above the lidar, inside the margin
+    assert not C.collides_with_trunk(np.array([0.6, 0.0, 0.2]))
+
+
 def test_goals_whose_path_cuts_through_the_trunk_are_rejected():
     course, model = course_and_model("flat", 0)
     sampler = C.EEGoalSampler("base", course.height, ArmKinematics(model))

@@ -149,6 +149,12 @@ class EEGoal:
         )
 
 
+@numba.njit(cache=True)
+def spherical_offset(l: float, p: float, y: float) -> np.ndarray:
+    """The point at distance l, elevation p and azimuth y from the origin."""
+    return l * np.array([np.cos(p) * np.cos(y), np.cos(p) * np.sin(y), np.sin(p)])
+
+
 MIN_RADIUS = 1e-6  # m: a path end this close to the centre has no direction; the path is a straight line
 
 
@@ -175,7 +181,7 @@ def interpolate_position(start_pos, end_pos, centre, s):
     if not spherical:
         return (1.0 - s) * start_pos + s * end_pos
     l, p, y = a + s * d
-    return centre + l * np.array([np.cos(p) * np.cos(y), np.cos(p) * np.sin(y), np.sin(p)])
+    return centre + spherical_offset(l, p, y)
 
 
 @numba.njit(cache=True)
@@ -208,10 +214,6 @@ def goal_command(start_pos, start_quat, end_pos, end_quat, centre, s, frame_pos,
     cmd[:3] = matvec3(rot_t, pos_w - base_pos) - mount
     cmd[3:] = rpy_from_mat(matmul3(rot_t, rot_w))
     return pos_w, rot_w, cmd
-
-
-def spherical_offset(l: float, p: float, y: float) -> np.ndarray:
-    return l * np.array([np.cos(p) * np.cos(y), np.cos(p) * np.sin(y), np.sin(p)])
 
 
 def goal_orientation(p: float, y: float, delta_rpy: np.ndarray) -> np.ndarray:
