@@ -95,7 +95,7 @@ def test_a_standing_robot_stands_still(params, still, posture):
         if t == 150:
             start = info["foot_pos"].copy()
         if t >= 150:
-            stepping += int(trot._restep_left[0] > 0)
+            stepping += int(env.clock.on)
             lifted += int(not info["contact"].all())
     drift = np.hypot(*(info["foot_pos"] - start)[:, :2].T).max()
     assert (stepping == 0 and lifted == 0 and drift < 0.03) == still, (stepping, lifted, drift)
@@ -114,11 +114,12 @@ def test_stopping_mid_stride_lands_the_swinging_feet_first_and_starting_waits_fo
 
     def step(command):
         nonlocal obs, info
+        env.set_base_command(BaseCommand(*command))
         q = obs["proprio"][PROPRIO_SLICES["q"]][:12].astype(np.float64)
         target = trot.targets(info, np.array(command), info["gait_phase"], BodyPosture(), q)
         obs, _, terminated, _, info = env.step((target - R.DEFAULT_LEG_Q) / env.config.action_scale)
         assert not terminated
-        gait_swing = (info["gait_phase"] + FOOT_PHASE_OFFSETS) % 1.0 >= DUTY_FACTOR
+        gait_swing = (env.clock.phase + FOOT_PHASE_OFFSETS) % 1.0 >= DUTY_FACTOR
         return ~trot._was_stance.copy(), gait_swing
 
     for _ in range(100):  # walk 2 s, slowly: the feet stay near their places (no step in place)
@@ -142,7 +143,7 @@ def test_stopping_mid_stride_lands_the_swinging_feet_first_and_starting_waits_fo
     # start walking with a pair part way through its gait swing: it waits for its next one
     for _ in range(40):
         _, gait_swing = step((0.0, 0.0))
-        phase_in_swing = ((info["gait_phase"] + FOOT_PHASE_OFFSETS) % 1.0 - DUTY_FACTOR) / (1 - DUTY_FACTOR)
+        phase_in_swing = ((env.clock.phase + FOOT_PHASE_OFFSETS) % 1.0 - DUTY_FACTOR) / (1 - DUTY_FACTOR)
         if gait_swing.any() and phase_in_swing[gait_swing].min() > 0.4:
             break
     waiting = gait_swing.copy()
@@ -164,6 +165,6 @@ def test_the_stance_push_shrinks_with_the_foot_friction(params, expected):
     for friction in (1.2, 0.4):
         backward = -3.0 * np.array([np.cos(env.yaw), np.sin(env.yaw), 0.0])  # m/s: the push is forward
         priv = {**info, "friction": friction, "base_lin_vel": backward}
-        target = Trot(env.course, params).targets(priv, np.zeros(2), info["gait_phase"], BodyPosture(), q)
+        target = Trot(env.course, params).targets(priv, np.zeros(2), None, BodyPosture(), q)
         feet.append(foot_positions(target.reshape(4, 3)))
     np.testing.assert_allclose(feet[1][:, 0] - feet[0][:, 0], expected, atol=0.004)

@@ -14,10 +14,11 @@ import sys
 
 import numpy as np
 
-from tawbc_data.experts.trot import FOOT_LINE, BodyPosture, Trot, TrotParams
+from tawbc_data.experts.trot import BodyPosture, Trot, TrotParams
 from tawbc_data.sim import robot as R
 from tawbc_data.sim.commands import BaseCommand
 from tawbc_data.sim.env import B2Z1Env, EnvConfig
+from tawbc_data.sim.gait import NOMINAL_FEET as FOOT_LINE
 from tawbc_data.sim.observation import PROPRIO_SLICES
 from tawbc_data.sim.rotations import mat_from_quat
 
@@ -38,7 +39,7 @@ for t in range(steps):
     rel = info["foot_pos"] - info["base_pos"]
     off = np.stack([c * rel[:, 0] + s * rel[:, 1] - FOOT_LINE[:, 0], -s * rel[:, 0] + c * rel[:, 1] - FOOT_LINE[:, 1]], 1)
     if t % every == 0:
-        print(t, np.round(off, 3).tolist(), info["contact"].astype(int), np.round(info["base_pos"], 3), trot._restep_left)
+        print(t, np.round(off, 3).tolist(), info["contact"].astype(int), np.round(info["base_pos"], 3), env.clock.on)
     q = obs["proprio"][PROPRIO_SLICES["q"]][:12].astype(np.float64)
     target = trot.targets(info, np.zeros(2), info["gait_phase"], posture, q)
     prev = info["foot_pos"].copy()
@@ -46,7 +47,7 @@ for t in range(steps):
     if t >= 150:
         f = np.asarray(info["contact_forces"])
         loaded = info["contact"] & (f[:, 2] > 20.0)
-        stepping += int(trot._restep_left[0] > 0)
+        stepping += int(env.clock.on)
         ratios += list((np.hypot(f[:, 0], f[:, 1]) / np.maximum(f[:, 2], 1e-6))[loaded])
         speeds += list((np.hypot(*(info["foot_pos"] - prev)[:, :2].T) / 0.02)[loaded])
 if steps > 150:

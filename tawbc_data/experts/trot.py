@@ -1,8 +1,10 @@
 """A model-based trot in the student's action space: the locomotion core of the experts.
 
-Given the privileged state of one env step, the base command and the env's gait phase,
-it returns 12 leg joint targets. It follows the env's gait clock (stance for the first
-``DUTY_FACTOR`` of each foot's cycle) and keeps a small memory updated from the observed
+Given the privileged state of one env step, the base command and the env's gait phase
+(None while the env's gait is off: then all four feet stand), it returns 12 leg joint
+targets. It follows the env's gait clock (stance for the first ``DUTY_FACTOR`` of each
+foot's cycle; when to step under a standing command is the env's decision, ``sim.gait``)
+and keeps a small memory updated from the observed
 trajectory only — a pose reference held within a few centimetres / 0.05 rad of the
 actual base, each foot's liftoff and touchdown points, the body posture it follows — so
 that it can label states another policy visited:
@@ -35,8 +37,8 @@ import numba
 import numpy as np
 
 from tawbc_data.sim import robot as R
-from tawbc_data.sim.gait import DUTY_FACTOR, FOOT_PHASE_OFFSETS, GAIT_PERIOD
-from tawbc_data.sim.leg_kinematics import foot_positions, ik_kernel, jacobian_kernel
+from tawbc_data.sim.gait import DUTY_FACTOR, FOOT_PHASE_OFFSETS, GAIT_PERIOD, NOMINAL_FEET
+from tawbc_data.sim.leg_kinematics import ik_kernel, jacobian_kernel
 from tawbc_data.sim.mjcf import CONTROL_DT
 from tawbc_data.sim.rotations import mat_from_quat, mat_from_rpy
 from tawbc_data.sim.sensing import NOMINAL_HEIGHT, fit_plane
@@ -49,7 +51,6 @@ SWING_TIME = GAIT_PERIOD * (1 - DUTY_FACTOR)
 LEG_KP = np.array([R.KP[p] for p in R.LEG_PARTS])
 LEG_LO = np.tile([R.JOINT_RANGE[p][0] for p in R.LEG_PARTS], 4)
 LEG_HI = np.tile([R.JOINT_RANGE[p][1] for p in R.LEG_PARTS], 4)
-FOOT_LINE = foot_positions(R.DEFAULT_LEG_Q.reshape(4, 3))  # nominal feet in the base frame
 # foothold shifts tried to keep off edges: along the heading and across it (m)
 _ALONG, _ACROSS = np.meshgrid(np.linspace(-0.16, 0.16, 17), np.linspace(-0.08, 0.08, 9), indexing="ij")
 EDGE_SHIFTS = np.stack([_ALONG.ravel(), _ACROSS.ravel()], axis=1)
@@ -72,7 +73,6 @@ class TrotParams:
     edge_margin: float = 0.07  # m: footholds keep this far from a height step (terrain known)
     terrain_pitch: float = 0.4  # share of the ground plane's pitch (along the heading) the base follows
     path_samples: int = 8  # terrain samples along a swing path for its apex
-    restep: float = 0.08  # m: standing, a foot this far from its nominal place makes the legs step in place
     set_down_under_foot: bool = True  # the last third of a swing aims at the ground under the foot itself
     posture_rate: float = 0.12  # m/s: how fast the trot follows a change of the posture's height
     posture_rate_angle: float = 0.5  # rad/s: ... and of its pitch and roll
@@ -110,7 +110,6 @@ class Trot:
         self._touchdown = np.zeros((4, 3))  # soles at the latest touchdowns
         self._was_stance = np.ones(4, dtype=np.bool_)
         self._started = np.zeros(1, dtype=np.bool_)
-        self._restep_left = np.zeros(1, dtype=np.int64)  # control steps left of a step in place
         self._posture: np.ndarray | None = None  # the posture followed: the asked one, rate-limited
 
     def _follow(self, posture: BodyPosture) -> np.ndarray:
@@ -126,8 +125,10 @@ class Trot:
             self._posture[i] += min(max(a - self._posture[i], -step), step)
         return self._posture
 
-    def targets(self, priv: dict, command: np.ndarray, phase: float, posture: BodyPosture, q_leg: np.ndarray) -> np.ndarray:
-        """12 leg joint targets (rad) for this control step."""
+    def targets(
+        self, priv: dict, command: np.ndarray, phase: float | None, posture: BodyPosture, q_leg: np.ndarray
+    ) -> np.ndarray:
+        """12 leg joint targets (rad) for this control step; ``phase`` None: the gait is off, stand."""
         return _trot_step(
             np.asarray(priv["base_pos"], np.float64),
             np.asarray(priv["base_quat"], np.float64),
@@ -138,7 +139,8 @@ class Trot:
             float(priv.get("payload", 0.0)),
             float(priv.get("friction", 1.0)),
             np.asarray(command, np.float64),
-            float(phase),
+            phase is not None,
+            0.0 if phase is None else float(phase),
             self._follow(posture),
             np.ascontiguousarray(q_leg, np.float64),
             self._p,
@@ -149,7 +151,6 @@ class Trot:
             self._touchdown,
             self._was_stance,
             self._started,
-            self._restep_left,
         )
 
 
@@ -159,11 +160,10 @@ _P = {name: i for i, name in enumerate(_PARAM_NAMES)}
 _SWING_CLEARANCE, _RAIBERT, _MAX_PUSH, _LEAD = _P["swing_clearance"], _P["raibert_gain"], _P["max_push"], _P["lead_time"]
 _REF_GAIN, _YAW_GAIN, _YAW_DAMP, _VEL_DAMP = _P["ref_gain"], _P["yaw_gain"], _P["yaw_damping"], _P["vel_damping"]
 _XY_SLACK, _YAW_SLACK, _REACH_DOWN, _EDGE = _P["xy_slack"], _P["yaw_slack"], _P["reach_down"], _P["edge_margin"]
-_TERRAIN_PITCH, _SAMPLES, _RESTEP, _UNDER = _P["terrain_pitch"], _P["path_samples"], _P["restep"], _P["set_down_under_foot"]
+_TERRAIN_PITCH, _SAMPLES, _UNDER = _P["terrain_pitch"], _P["path_samples"], _P["set_down_under_foot"]
 _LATE_START, _PUSH_MU = _P["late_start"], _P["push_per_friction"]
 _ORDERED_SHIFTS = np.ascontiguousarray(EDGE_SHIFTS[EDGE_ORDER])
 _TOTAL_MASS = R.total_mass()
-_RESTEP_STEPS = round(GAIT_PERIOD / CONTROL_DT)  # control steps of one gait cycle
 
 
 @numba.njit(cache=True)
@@ -180,35 +180,14 @@ def _height1(x, y, course_args):
 
 
 @numba.njit(cache=True)
-def _trot_step(base_pos, base_quat, vel_w, ang_vel_b, feet_w, contact, payload, friction, command, phase, posture, q_leg, p,
-               perceptive, course_args, ref, liftoff, touchdown, was_stance, started, restep_left):  # fmt: skip
+def _trot_step(base_pos, base_quat, vel_w, ang_vel_b, feet_w, contact, payload, friction, command, gait_on, phase, posture,
+               q_leg, p, perceptive, course_args, ref, liftoff, touchdown, was_stance, started):  # fmt: skip
     base_rot = mat_from_quat(base_quat)
     yaw = np.arctan2(base_rot[1, 0], base_rot[0, 0])
-    standing = command[0] == 0.0 and command[1] == 0.0
+    standing = not gait_on
     foot_phase = np.empty(4)
-    far = 0.0
-    cy, sy = np.cos(yaw), np.sin(yaw)
     for k in range(4):
         foot_phase[k] = (phase + FOOT_PHASE_OFFSETS[k]) % 1.0
-        # horizontal offset from the nominal place, in the heading frame: a pitched or rolled
-        # body (a reach posture, a slope) moves the feet in its own frame, not from under it
-        rel = feet_w[k] - base_pos
-        ox = cy * rel[0] + sy * rel[1] - FOOT_LINE[k, 0]
-        oy = -sy * rel[0] + cy * rel[1] - FOOT_LINE[k, 1]
-        far = max(far, np.hypot(ox, oy))
-    mid_swing = False  # a foot the gait lifted is still swinging
-    for k in range(4):
-        mid_swing = mid_swing or (foot_phase[k] >= DUTY_FACTOR and not was_stance[k])
-    if not standing:
-        restep_left[0] = 0
-    elif restep_left[0] > 0:  # a step in place, once begun, lasts a whole gait cycle
-        standing = False
-        restep_left[0] -= 1
-    elif mid_swing:  # stand once the swinging feet have landed, not with a foot in the air
-        standing = False
-    elif far > p[_RESTEP]:  # step in place to put the feet back under the body
-        standing = False
-        restep_left[0] = _RESTEP_STEPS - 1
     stance = np.empty(4, dtype=np.bool_)
     for k in range(4):
         stance[k] = standing or foot_phase[k] < DUTY_FACTOR
@@ -251,8 +230,8 @@ def _trot_step(base_pos, base_quat, vel_w, ang_vel_b, feet_w, contact, payload, 
         for k in range(4):
             mx += touchdown[k, 0] / 4
             my += touchdown[k, 1] / 4
-            fx += FOOT_LINE[k, 0] / 4
-            fy += FOOT_LINE[k, 1] / 4
+            fx += NOMINAL_FEET[k, 0] / 4
+            fy += NOMINAL_FEET[k, 1] / 4
         cx = mx - (base_rot[0, 0] * fx + base_rot[0, 1] * fy)
         cy = my - (base_rot[1, 0] * fx + base_rot[1, 1] * fy)
         ref[0] = base_pos[0] + min(max(cx - base_pos[0], -p[_XY_SLACK]), p[_XY_SLACK])
@@ -288,9 +267,9 @@ def _trot_step(base_pos, base_quat, vel_w, ang_vel_b, feet_w, contact, payload, 
         yaw_at = yaw + command[1] * ahead
         ca, sa = np.cos(yaw_at), np.sin(yaw_at)
         fh = np.empty((1, 2))
-        fh[0, 0] = (base_pos[0] + v_cmd[0] * ahead + ca * FOOT_LINE[k, 0] - sa * FOOT_LINE[k, 1]
+        fh[0, 0] = (base_pos[0] + v_cmd[0] * ahead + ca * NOMINAL_FEET[k, 0] - sa * NOMINAL_FEET[k, 1]
                     + p[_RAIBERT] * (vel_w[0] - v_cmd[0]))  # fmt: skip
-        fh[0, 1] = (base_pos[1] + v_cmd[1] * ahead + sa * FOOT_LINE[k, 0] + ca * FOOT_LINE[k, 1]
+        fh[0, 1] = (base_pos[1] + v_cmd[1] * ahead + sa * NOMINAL_FEET[k, 0] + ca * NOMINAL_FEET[k, 1]
                     + p[_RAIBERT] * (vel_w[1] - v_cmd[1]))  # fmt: skip
         start = liftoff[k]
         if perceptive:

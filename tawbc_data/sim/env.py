@@ -46,7 +46,7 @@ from tawbc_data.sim.commands import (
     EEGoalSampler,
     sample_base_command,
 )
-from tawbc_data.sim.gait import GaitClock
+from tawbc_data.sim.gait import GaitClock, foot_offset
 from tawbc_data.sim.mjcf import CONTROL_DT, SUBSTEPS, compile_model
 from tawbc_data.sim.observation import EXTERO_MODES, PROPRIO_DIM, assemble_proprio
 from tawbc_data.sim.rewards import REWARD_NAMES, SOFT_LIMIT, WEIGHT_VECTOR, as_dict, reward_terms
@@ -324,6 +324,7 @@ class B2Z1Env(gym.Env):
         if first_command is not None:
             self.set_base_command(BaseCommand(*(float(v) for v in first_command)))
         self._sense()
+        self._update_gait()
         self._new_goal()
         self._sense_goal()
         self.reward_terms = np.zeros(len(REWARD_NAMES))
@@ -378,6 +379,7 @@ class B2Z1Env(gym.Env):
             self._base_timer = 0.0
             self.set_base_command(sample_base_command(self.np_random, self.config.standing_share))
         self._sense()
+        self._update_gait()
         self.goal.advance(CONTROL_DT)
         if self.goal.done:
             self._new_goal()
@@ -406,6 +408,9 @@ class B2Z1Env(gym.Env):
         mujoco.mj_step2(m, d)
         mujoco.mj_step(m, d, nstep=SUBSTEPS - 1)
         mujoco.mj_step1(m, d)
+
+    def _update_gait(self) -> None:
+        self.clock.update(self.base_command.standing, foot_offset(self.base_pos, self.yaw, self.foot_pos))
 
     def _sense(self) -> None:
         """Base state, contacts, FCP and exteroception from the current MuJoCo data."""
@@ -502,6 +507,7 @@ class B2Z1Env(gym.Env):
             self.ee_cmd,
             self.contact,
             self.clock.phase,
+            self.clock.on,
         )
         return {"proprio": proprio, "extero": self.extero.astype(np.float32)}
 
@@ -532,7 +538,7 @@ class B2Z1Env(gym.Env):
             R.DEFAULT_LEG_Q,
             self.foot_clearance,
             self.clock.phase,
-            self.base_command.standing,
+            not self.clock.on,
             self.contact,
             self.foot_pos,
             self._foot_prev,
@@ -570,7 +576,7 @@ class B2Z1Env(gym.Env):
             "ee_goal_pos": self.goal_pos_w,
             "ee_goal_quat": quat_from_mat(self.goal_rot_w),
             "base_command": self._base_cmd_array.copy(),
-            "gait_phase": self.clock.phase,
+            "gait_phase": self.clock.phase if self.clock.on else None,  # None: the gait is off, all feet down
             "gate": self.gate,
             "reward_terms": as_dict(self.reward_terms),
             "numerical_instability": unstable,

@@ -20,7 +20,7 @@ PROPRIO_PARTS: tuple[tuple[str, int], ...] = (
     ("base_cmd", 2),  # v_x (m/s), yaw rate (rad/s)
     ("ee_cmd", 6),  # EE goal in the arm-base frame: position (m), rpy (rad)
     ("foot_contact", 4),  # 1 = contact, FL FR RL RR
-    ("gait_clock", 5),  # g_t
+    ("gait_clock", 5),  # g_t; zero while the gait is off (sim.gait)
 )
 PROPRIO_DIM = sum(n for _, n in PROPRIO_PARTS)  # 70
 
@@ -38,7 +38,7 @@ EXTERO_MODES: tuple[str, ...] = ("rings", "grid")
 
 
 @numba.njit(cache=True)
-def assemble_proprio(rpy, qpos, qvel, q_adr, dq_adr, last_action, base_cmd, ee_cmd, contact, phase):
+def assemble_proprio(rpy, qpos, qvel, q_adr, dq_adr, last_action, base_cmd, ee_cmd, contact, phase, gait_on):
     """o^p_t as float32 in the order of ``PROPRIO_PARTS`` (compiled: one call per env step)."""
     out = np.empty(PROPRIO_DIM, dtype=np.float32)
     out[0:2] = rpy[:2]
@@ -50,5 +50,5 @@ def assemble_proprio(rpy, qpos, qvel, q_adr, dq_adr, last_action, base_cmd, ee_c
     out[53:55] = base_cmd
     out[55:61] = ee_cmd
     out[61:65] = contact
-    out[65:70] = clock_signal(phase)
+    out[65:70] = clock_signal(phase) if gait_on else np.zeros(5)
     return out

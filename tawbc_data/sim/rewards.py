@@ -71,7 +71,7 @@ def reward_terms(
     default_q,
     foot_clearance,
     phase,
-    standing,
+    gait_off,
     contact,
     foot_pos,
     foot_prev,
@@ -111,7 +111,7 @@ def reward_terms(
     feet_height = drag = gait = 0.0
     for k in range(4):
         foot_phase = (phase + FOOT_PHASE_OFFSETS[k]) % 1.0
-        desired = standing or foot_phase < DUTY_FACTOR
+        desired = gait_off or foot_phase < DUTY_FACTOR
         if not desired:
             progress = (foot_phase - DUTY_FACTOR) / (1.0 - DUTY_FACTOR)
             feet_height += (foot_clearance[k] - SWING_CLEARANCE * np.sin(np.pi * progress)) ** 2
