@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Is the TA-WBC student data-limited at the reproduction's scale? (docs/RESULTS.md, "The student
-# with more data".) The reproduction's TA-WBC recipe (tawbc_data/reproduce.py) with more
+# with three and ten times the data".) The reproduction's TA-WBC recipe (tawbc_data/reproduce.py) with more
 # collected episodes (WBC pi_s episodes on flat, LOCO pi_l episodes on the mix; defaults 72 and
 # 144, 3 x the reproduction's; other collection seeds) and ROUND DAgger episodes in each of 3
 # rounds (default 36), evaluated exactly as the reproduction's complex suite and mixed course
