@@ -2,7 +2,8 @@
 20 s flat episodes, 4 s walking at (0.5 m/s, 0.2 rad/s) then 6 s standing, twice; EE goals
 as usual; tuning seeds 930,000 + i. Reports falls (and how many came while standing), the
 share of settled standing frames (more than 1 s after the stop) with all four feet down,
-the share with the env's gait on (a step in place), the base speed there, and the velocity error while walking (after the first second).
+the share with the env's gait on (a step in place), the base speed there, and the velocity
+error while walking (after the first second).
 
 Usage: .venv/bin/python docs/experiments/walk_stop_2026-12-14.py POLICY [EPISODES]   (a name or a run directory)
 """
@@ -48,5 +49,6 @@ for i in range(episodes):
             break
 print(
     f"{spec}: falls {falls}/{episodes} ({stand_falls} standing); settled standing: all feet down "
-    f"{np.mean(down):.0%}, gait on {np.mean(gait_on):.0%}, base speed {np.mean(speed):.3f} m/s; walking E_v {np.mean(e_v):.3f} m/s"
+    f"{np.mean(down):.0%}, gait on {np.mean(gait_on):.0%}, base speed {np.mean(speed):.3f} m/s; "
+    f"walking E_v {np.mean(e_v):.3f} m/s"
 )
