@@ -18,7 +18,7 @@ from tawbc_data.experts.trot import BodyPosture, Trot, TrotParams
 from tawbc_data.sim import robot as R
 from tawbc_data.sim.commands import BaseCommand
 from tawbc_data.sim.env import B2Z1Env, EnvConfig
-from tawbc_data.sim.gait import NOMINAL_FEET as FOOT_LINE
+from tawbc_data.sim.gait import NOMINAL_FEET
 from tawbc_data.sim.observation import PROPRIO_SLICES
 from tawbc_data.sim.rotations import mat_from_quat
 
@@ -37,7 +37,7 @@ for t in range(steps):
     yaw = np.arctan2(rot[1, 0], rot[0, 0])
     c, s = np.cos(yaw), np.sin(yaw)
     rel = info["foot_pos"] - info["base_pos"]
-    off = np.stack([c * rel[:, 0] + s * rel[:, 1] - FOOT_LINE[:, 0], -s * rel[:, 0] + c * rel[:, 1] - FOOT_LINE[:, 1]], 1)
+    off = np.stack([c * rel[:, 0] + s * rel[:, 1] - NOMINAL_FEET[:, 0], -s * rel[:, 0] + c * rel[:, 1] - NOMINAL_FEET[:, 1]], 1)
     if t % every == 0:
         print(t, np.round(off, 3).tolist(), info["contact"].astype(int), np.round(info["base_pos"], 3), env.clock.on)
     q = obs["proprio"][PROPRIO_SLICES["q"]][:12].astype(np.float64)
