@@ -168,3 +168,23 @@ def test_the_stance_push_shrinks_with_the_foot_friction(params, expected):
         target = Trot(env.course, params).targets(priv, np.zeros(2), None, BodyPosture(), q)
         feet.append(foot_positions(target.reshape(4, 3)))
     np.testing.assert_allclose(feet[1][:, 0] - feet[0][:, 0], expected, atol=0.004)
+
+
+@pytest.mark.parametrize(("params", "new_foot_drop"), [(TrotParams(), 0.05), (TrotParams(stance_ramp=0.0), 0.0)])
+def test_a_stance_foot_takes_up_the_height_correction_as_its_stance_goes_on(params, new_foot_drop):
+    """With the base 5 cm above its desired height, a foot late in its stance is aimed at
+    the desired height at once, while a foot just down (``stance_ramp``) is first aimed
+    where it is: the correction would load it before it carries weight, and on stairs such
+    feet slipped or tipped the body."""
+    env = B2Z1Env(EnvConfig(terrain="flat", level=0, domain_randomization=False))
+    obs, info = env.reset(seed=0)
+    q = obs["proprio"][PROPRIO_SLICES["q"]][:12].astype(np.float64)
+    phase = 0.01  # FL and RR have just begun their stance, FR and RL are at 88 % of theirs
+    feet = []
+    for lift in (0.0, 0.05):
+        priv = {**info, "base_pos": info["base_pos"] + np.array([0.0, 0.0, lift])}
+        target = Trot(env.course, params).targets(priv, np.zeros(2), phase, BodyPosture(), q)
+        feet.append(foot_positions(target.reshape(4, 3)))
+    drop = feet[0][:, 2] - feet[1][:, 2]  # how much further down the base frame each foot is aimed
+    np.testing.assert_allclose(drop[[0, 3]], new_foot_drop, atol=0.004)
+    np.testing.assert_allclose(drop[[1, 2]], 0.0, atol=0.004)

@@ -20,9 +20,12 @@ that it can label states another policy visited:
   frame, which leads the actual one by the commanded motion over a short horizon (with
   velocity damping; the push capped at ``max_push`` and at ``push_per_friction`` x the
   foot friction, since the stance legs' horizontal force grows with it and a full push
-  slid the feet on slippery ground): leg IK of those points moves the body; each
-  stance foot's weight share is folded into its targets as (J^T f) / Kp; a stance foot
-  still in the air is pushed down until it finds the ground;
+  slid the feet on slippery ground): leg IK of those points moves the body; a stance
+  foot takes up the attitude and height part of that frame gradually over its stance
+  (``TrotParams.stance_ramp``: a foot just down, with little load yet, slipped or tipped
+  the body when asked for the whole correction at once); each stance foot's weight share
+  is folded into its targets as (J^T f) / Kp; a stance foot still in the air is pushed
+  down until it finds the ground;
 - swing feet lift, move and set down toward a Raibert foothold (the hip's position at
   mid-stance plus a velocity-error term); with the terrain known the apex clears the
   highest terrain on the path and the foothold is moved off stair edges.
@@ -78,6 +81,7 @@ class TrotParams:
     posture_rate_angle: float = 0.5  # rad/s: ... and of its pitch and roll
     late_start: float = 0.15  # share of a swing past which a foot waits for its next swing to start
     push_per_friction: float = 0.07  # m of push per unit of foot friction, up to max_push (0: max_push at any friction)
+    stance_ramp: float = 1.0  # share of a stance over which a stance foot takes up the attitude and height correction (0: at once)
 
 
 @dataclass
@@ -161,7 +165,7 @@ _SWING_CLEARANCE, _RAIBERT, _MAX_PUSH, _LEAD = _P["swing_clearance"], _P["raiber
 _REF_GAIN, _YAW_GAIN, _YAW_DAMP, _VEL_DAMP = _P["ref_gain"], _P["yaw_gain"], _P["yaw_damping"], _P["vel_damping"]
 _XY_SLACK, _YAW_SLACK, _REACH_DOWN, _EDGE = _P["xy_slack"], _P["yaw_slack"], _P["reach_down"], _P["edge_margin"]
 _TERRAIN_PITCH, _SAMPLES, _UNDER = _P["terrain_pitch"], _P["path_samples"], _P["set_down_under_foot"]
-_LATE_START, _PUSH_MU = _P["late_start"], _P["push_per_friction"]
+_LATE_START, _PUSH_MU, _RAMP = _P["late_start"], _P["push_per_friction"], _P["stance_ramp"]
 _ORDERED_SHIFTS = np.ascontiguousarray(EDGE_SHIFTS[EDGE_ORDER])
 _TOTAL_MASS = R.total_mass()
 
@@ -298,10 +302,18 @@ def _trot_step(base_pos, base_quat, vel_w, ang_vel_b, feet_w, contact, payload, 
     # stance feet into the desired base frame, swing feet into the actual one; IK
     targets_b = np.empty((1, 4, 3))
     for k in range(4):
-        origin, rot = (des_pos, des_rot) if stance[k] else (base_pos, base_rot)
-        d = targets_w[k] - origin
+        if not stance[k]:
+            d = targets_w[k] - base_pos
+            for i in range(3):
+                targets_b[0, k, i] = d[0] * base_rot[0, i] + d[1] * base_rot[1, i] + d[2] * base_rot[2, i]
+            continue
+        # a stance foot takes up the attitude and height correction as its stance goes on: at
+        # once, a foot just down (often on a new step, with little load yet) slipped or tipped the body
+        b = 1.0 if standing or p[_RAMP] <= 0 else _smooth(foot_phase[k] / DUTY_FACTOR / p[_RAMP])
+        d = targets_w[k] - np.array([des_pos[0], des_pos[1], base_pos[2] + b * (des_pos[2] - base_pos[2])])
         for i in range(3):
-            targets_b[0, k, i] = d[0] * rot[0, i] + d[1] * rot[1, i] + d[2] * rot[2, i]
+            targets_b[0, k, i] = (b * (d[0] * des_rot[0, i] + d[1] * des_rot[1, i] + d[2] * des_rot[2, i])
+                                  + (1 - b) * (d[0] * base_rot[0, i] + d[1] * base_rot[1, i] + d[2] * base_rot[2, i]))  # fmt: skip
     q = ik_kernel(targets_b)[0]
     n_stance = stance.sum()
     if n_stance > 0:  # weight share of each stance foot as joint torques folded into the targets
