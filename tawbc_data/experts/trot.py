@@ -81,7 +81,7 @@ class TrotParams:
     posture_rate_angle: float = 0.5  # rad/s: ... and of its pitch and roll
     late_start: float = 0.15  # share of a swing past which a foot waits for its next swing to start
     push_per_friction: float = 0.07  # m of push per unit of foot friction, up to max_push (0: max_push at any friction)
-    stance_ramp: float = 1.0  # share of a stance over which a stance foot takes up the attitude and height correction (0: at once)
+    stance_ramp: float = 1.0  # share of a stance over which a foot takes up the attitude and height correction (0: at once)
 
 
 @dataclass
@@ -312,8 +312,9 @@ def _trot_step(base_pos, base_quat, vel_w, ang_vel_b, feet_w, contact, payload, 
         b = 1.0 if standing or p[_RAMP] <= 0 else _smooth(foot_phase[k] / DUTY_FACTOR / p[_RAMP])
         d = targets_w[k] - np.array([des_pos[0], des_pos[1], base_pos[2] + b * (des_pos[2] - base_pos[2])])
         for i in range(3):
-            targets_b[0, k, i] = (b * (d[0] * des_rot[0, i] + d[1] * des_rot[1, i] + d[2] * des_rot[2, i])
-                                  + (1 - b) * (d[0] * base_rot[0, i] + d[1] * base_rot[1, i] + d[2] * base_rot[2, i]))  # fmt: skip
+            in_des = d[0] * des_rot[0, i] + d[1] * des_rot[1, i] + d[2] * des_rot[2, i]
+            in_base = d[0] * base_rot[0, i] + d[1] * base_rot[1, i] + d[2] * base_rot[2, i]
+            targets_b[0, k, i] = b * in_des + (1 - b) * in_base
     q = ik_kernel(targets_b)[0]
     n_stance = stance.sum()
     if n_stance > 0:  # weight share of each stance foot as joint torques folded into the targets
