@@ -188,3 +188,28 @@ def test_a_stance_foot_takes_up_the_height_correction_as_its_stance_goes_on(para
     drop = feet[0][:, 2] - feet[1][:, 2]  # how much further down the base frame each foot is aimed
     np.testing.assert_allclose(drop[[0, 3]], new_foot_drop, atol=0.004)
     np.testing.assert_allclose(drop[[1, 2]], 0.0, atol=0.004)
+
+
+def test_a_late_stance_foot_is_put_down_on_its_planned_foothold():
+    """A stance foot still in the air is aimed at the foothold its swing planned, wherever the
+    body has carried it since: aimed where it hung, late feet slid off the edges of lower steps.
+    FL swings and then, its stance begun, hangs 5 cm ahead of or behind where it was: its
+    target is the same both times."""
+    env = B2Z1Env(EnvConfig(terrain="flat", level=0, domain_randomization=False))
+    obs, info = env.reset(seed=0)
+    q = obs["proprio"][PROPRIO_SLICES["q"]][:12].astype(np.float64)
+    heading = np.array([np.cos(env.yaw), np.sin(env.yaw), 0.0])
+    aimed = []
+    for shift in (-0.05, 0.05):
+        trot = Trot(env.course)
+        for phase in (0.6, 0.9):  # FL's swing begins, then is under way (its foothold planned)
+            trot.targets(info, np.array([0.4, 0.0]), phase, BodyPosture(), q)
+        feet = np.array(info["foot_pos"], dtype=np.float64)
+        feet[0] += shift * heading + np.array([0.0, 0.0, 0.06])
+        contact = np.array(info["contact"], dtype=bool)
+        contact[0] = False
+        priv = {**info, "foot_pos": feet, "contact": contact}
+        target = trot.targets(priv, np.array([0.4, 0.0]), 0.02, BodyPosture(), q)
+        aimed.append(foot_positions(target.reshape(4, 3))[0])
+    np.testing.assert_allclose(aimed[0][:2], aimed[1][:2], atol=0.005)
+    assert aimed[0][2] - aimed[1][2] == pytest.approx(0.0, abs=0.005)

@@ -25,7 +25,8 @@ that it can label states another policy visited:
   (``TrotParams.stance_ramp``: a foot just down, with little load yet, slipped or tipped
   the body when asked for the whole correction at once); each stance foot's weight share
   is folded into its targets as (J^T f) / Kp; a stance foot still in the air is pushed
-  down until it finds the ground;
+  down until it finds the ground, on the foothold its swing aimed at (carried along by the
+  body instead, late feet slid off the edges of lower steps);
 - swing feet lift, move and set down toward a Raibert foothold (the hip's position at
   mid-stance plus a velocity-error term); with the terrain known the apex clears the
   highest terrain on the path and the foothold is moved off stair edges.
@@ -114,6 +115,8 @@ class Trot:
         self._touchdown = np.zeros((4, 3))  # soles at the latest touchdowns
         self._was_stance = np.ones(4, dtype=np.bool_)
         self._started = np.zeros(1, dtype=np.bool_)
+        self._foothold = np.zeros((4, 2))  # each swing's planned foothold
+        self._landed = np.ones(4, dtype=np.bool_)  # down since its stance began
         self._posture: np.ndarray | None = None  # the posture followed: the asked one, rate-limited
 
     def _follow(self, posture: BodyPosture) -> np.ndarray:
@@ -155,6 +158,8 @@ class Trot:
             self._touchdown,
             self._was_stance,
             self._started,
+            self._foothold,
+            self._landed,
         )
 
 
@@ -185,7 +190,7 @@ def _height1(x, y, course_args):
 
 @numba.njit(cache=True)
 def _trot_step(base_pos, base_quat, vel_w, ang_vel_b, feet_w, contact, payload, friction, command, gait_on, phase, posture,
-               q_leg, p, perceptive, course_args, ref, liftoff, touchdown, was_stance, started):  # fmt: skip
+               q_leg, p, perceptive, course_args, ref, liftoff, touchdown, was_stance, started, foothold, landed):  # fmt: skip
     base_rot = mat_from_quat(base_quat)
     yaw = np.arctan2(base_rot[1, 0], base_rot[0, 0])
     standing = not gait_on
@@ -211,7 +216,10 @@ def _trot_step(base_pos, base_quat, vel_w, ang_vel_b, feet_w, contact, payload, 
     for k in range(4):
         if not stance[k] and was_stance[k]:
             liftoff[k] = feet_w[k]
+        if not stance[k]:
+            landed[k] = False
         if stance[k] and contact[k]:
+            landed[k] = True
             touchdown[k] = feet_w[k]
             touchdown[k, 2] -= R_FOOT
         was_stance[k] = stance[k]
@@ -264,7 +272,9 @@ def _trot_step(base_pos, base_quat, vel_w, ang_vel_b, feet_w, contact, payload, 
     for k in range(4):
         if stance[k]:
             if not contact[k]:
-                targets_w[k, 2] -= p[_REACH_DOWN]  # a stance foot still in the air: put it down
+                targets_w[k, 2] -= p[_REACH_DOWN]  # a stance foot still in the air: put it down,
+                if not landed[k]:  # on its planned foothold: carried along by the body, late feet slid off steps
+                    targets_w[k, 0], targets_w[k, 1] = foothold[k, 0], foothold[k, 1]
             continue
         progress = (foot_phase[k] - DUTY_FACTOR) / (1 - DUTY_FACTOR)
         ahead = (1 - progress) * SWING_TIME + STANCE_TIME / 2
@@ -295,6 +305,7 @@ def _trot_step(base_pos, base_quat, vel_w, ang_vel_b, feet_w, contact, payload, 
         # lift, move, set down: horizontal motion between 15 % and 85 % of the swing
         w = _smooth((progress - 0.15) / 0.7)
         up, down = _smooth(progress / 0.35), _smooth((progress - 0.65) / 0.35)
+        foothold[k, 0], foothold[k, 1] = fh[0, 0], fh[0, 1]
         targets_w[k, 0] = start[0] + w * (fh[0, 0] - start[0])
         targets_w[k, 1] = start[1] + w * (fh[0, 1] - start[1])
         targets_w[k, 2] = (1 - down) * (start[2] + up * (apex - start[2])) + down * (ground_td + R_FOOT)
