@@ -3,7 +3,9 @@ is hidden from the student"): 20 s flat episodes with the training command and g
 distributions, tuning seeds 960,000 + i; E_v split into its longitudinal and lateral parts,
 standing and walking commands, and the time since the command changed.
 
-Usage: .venv/bin/python docs/experiments/ev_breakdown_2026-12-14.py POLICY [EPISODES]   (a name or a run directory)
+Usage: .venv/bin/python docs/experiments/ev_breakdown_2026-12-14.py POLICY [EPISODES] [TYPE:LEVEL] [SEED]
+(POLICY a name or a run directory; the cell defaults to flat:0 and the first seed to 960000;
+the eighth session's stairs breakdown used `loco 15 stairs_up:5 972000`.)
 """
 
 import sys
@@ -16,12 +18,14 @@ from tawbc_data.sim.env import B2Z1Env, EnvConfig
 
 spec = sys.argv[1]
 episodes = int(sys.argv[2]) if len(sys.argv) > 2 else 10
-env = B2Z1Env(EnvConfig(terrain="flat", level=0, episode_length_s=20.0))
+terrain, level = (sys.argv[3] if len(sys.argv) > 3 else "flat:0").split(":")
+seed0 = int(sys.argv[4]) if len(sys.argv) > 4 else 960000
+env = B2Z1Env(EnvConfig(terrain=terrain, level=int(level), episode_length_s=20.0))
 pol = load_policy(spec, env.course)
 rows = []  # standing, seconds since the command changed, longitudinal and lateral error, |v_x cmd|, gait on
 falls = 0
 for i in range(episodes):
-    obs, info = env.reset(seed=960000 + i)
+    obs, info = env.reset(seed=seed0 + i)
     pol.reset(1)
     last, since = None, 0
     for _ in range(env.max_steps):
