@@ -4,7 +4,7 @@
         --cells stairs_up:4,slope_down:6 --episodes 20 --seed 910000 [--no-randomization]
 
 The first argument overrides fields of `TrotParams` (JSON, '{}' for the defaults). Per cell it
-prints tawbc-eval's success, E_v and r_c (12 s episodes, the evaluation's protocol) and:
+prints tawbc-eval's success, E_v, r_c and E_yaw (12 s episodes, the evaluation's protocol) and:
 - |v_lat|: mean lateral base speed in the heading frame (the share of E_v that is sway);
 - edge landings: touchdowns whose sole lies within 4 cm of a height step (a kink of more than
   1 cm in the height 4 cm either side; the planner keeps footholds 7 cm away from steps);
@@ -94,7 +94,7 @@ def main() -> None:
             f"{terrain} L{level}: success {m['success']:.2f} E_v {m['E_v']:.3f} |v_lat| "
             f"{np.mean([lateral_speed(lg) for lg in logs]):.3f} r_c {m['r_c']:.1f} % edge landings "
             f"{100 * edge / max(landings, 1):.1f} % falls after a switch {after}/{len(fell)} friction fell "
-            f"{fr_fell} all {np.mean(friction):.2f}"
+            f"{fr_fell} all {np.mean(friction):.2f} E_yaw {m['E_yaw']:.3f}"
         )
     print(json.dumps(json.loads(args.params)), *out, sep="\n  ")
 

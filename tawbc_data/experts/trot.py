@@ -21,7 +21,7 @@ that it can label states another policy visited:
   velocity damping; the push capped at ``max_push`` and at ``push_per_friction`` x the
   foot friction, since the stance legs' horizontal force grows with it and a full push
   slid the feet on slippery ground): leg IK of those points moves the body; a stance
-  foot takes up the attitude and height part of that frame gradually over its stance
+  foot takes up the roll, pitch and height part of that frame gradually over its stance
   (``TrotParams.stance_ramp``: a foot just down, with little load yet, slipped or tipped
   the body when asked for the whole correction at once); each stance foot's weight share
   is folded into its targets as (J^T f) / Kp; a stance foot still in the air is pushed
@@ -82,7 +82,7 @@ class TrotParams:
     posture_rate_angle: float = 0.5  # rad/s: ... and of its pitch and roll
     late_start: float = 0.15  # share of a swing past which a foot waits for its next swing to start
     push_per_friction: float = 0.07  # m of push per unit of foot friction, up to max_push (0: max_push at any friction)
-    stance_ramp: float = 1.0  # share of a stance over which a foot takes up the attitude and height correction (0: at once)
+    stance_ramp: float = 1.0  # share of a stance over which a foot takes up the roll, pitch and height correction (0: at once)
 
 
 @dataclass
@@ -264,7 +264,8 @@ def _trot_step(base_pos, base_quat, vel_w, ang_vel_b, feet_w, contact, payload, 
     des_pos = np.array([lead[0], lead[1], ground_z + posture[0]])
     c, s = np.cos(des_yaw), np.sin(des_yaw)
     slope_fwd = -(normal[0] * c + normal[1] * s) / normal[2]
-    des_rot = mat_from_rpy(posture[2], posture[1] - p[_TERRAIN_PITCH] * np.arctan(slope_fwd), des_yaw)
+    des_roll, des_pitch = posture[2], posture[1] - p[_TERRAIN_PITCH] * np.arctan(slope_fwd)
+    roll, pitch = np.arctan2(base_rot[2, 1], base_rot[2, 2]), -np.arcsin(min(max(base_rot[2, 0], -1.0), 1.0))
 
     # foot targets in the world
     targets_w = feet_w.copy()
@@ -318,14 +319,14 @@ def _trot_step(base_pos, base_quat, vel_w, ang_vel_b, feet_w, contact, payload, 
             for i in range(3):
                 targets_b[0, k, i] = d[0] * base_rot[0, i] + d[1] * base_rot[1, i] + d[2] * base_rot[2, i]
             continue
-        # a stance foot takes up the attitude and height correction as its stance goes on: at
-        # once, a foot just down (often on a new step, with little load yet) slipped or tipped the body
+        # a stance foot takes up the roll, pitch and height correction as its stance goes on: at
+        # once, a foot just down (often on a new step, with little load yet) slipped or tipped
+        # the body; the heading and the push it takes at once (ramped too, they cost tracking)
         b = 1.0 if standing or p[_RAMP] <= 0 else _smooth(foot_phase[k] / DUTY_FACTOR / p[_RAMP])
         d = targets_w[k] - np.array([des_pos[0], des_pos[1], base_pos[2] + b * (des_pos[2] - base_pos[2])])
+        rot = mat_from_rpy(roll + b * (des_roll - roll), pitch + b * (des_pitch - pitch), des_yaw)
         for i in range(3):
-            in_des = d[0] * des_rot[0, i] + d[1] * des_rot[1, i] + d[2] * des_rot[2, i]
-            in_base = d[0] * base_rot[0, i] + d[1] * base_rot[1, i] + d[2] * base_rot[2, i]
-            targets_b[0, k, i] = b * in_des + (1 - b) * in_base
+            targets_b[0, k, i] = d[0] * rot[0, i] + d[1] * rot[1, i] + d[2] * rot[2, i]
     q = ik_kernel(targets_b)[0]
     n_stance = stance.sum()
     if n_stance > 0:  # weight share of each stance foot as joint torques folded into the targets
