@@ -213,3 +213,20 @@ def test_a_late_stance_foot_is_put_down_on_its_planned_foothold():
         aimed.append(foot_positions(target.reshape(4, 3))[0])
     np.testing.assert_allclose(aimed[0][:2], aimed[1][:2], atol=0.005)
     assert aimed[0][2] - aimed[1][2] == pytest.approx(0.0, abs=0.005)
+
+
+def test_a_just_landed_stance_foot_turns_the_body_at_once():
+    """The heading is not part of the gradual correction: under a turning command the feet
+    that have just come down are aimed as far round as those late in their stance (taken up
+    gradually too, the yaw lagged: E_yaw 0.096 against 0.069 rad/s on the tuning cells)."""
+    env = B2Z1Env(EnvConfig(terrain="flat", level=0, domain_randomization=False))
+    obs, info = env.reset(seed=0)
+    q = obs["proprio"][PROPRIO_SLICES["q"]][:12].astype(np.float64)
+    angles = []
+    for yaw_rate in (0.0, 0.6):
+        target = Trot(env.course).targets(info, np.array([0.0, yaw_rate]), 0.01, BodyPosture(), q)
+        feet = foot_positions(target.reshape(4, 3))
+        angles.append(np.arctan2(feet[:, 1], feet[:, 0]))
+    turn = np.angle(np.exp(1j * (angles[1] - angles[0])))  # FL and RR just down, FR and RL late
+    assert np.all(turn < -0.05)  # the feet swept back against the turn: the body turns left
+    np.testing.assert_allclose(turn[[0, 3]], turn[[1, 2]].mean(), rtol=0.2)
