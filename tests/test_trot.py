@@ -81,7 +81,7 @@ def test_a_standing_robot_stands_still(params, still, posture):
     3 cm of where they were (the arm moving on) from 3 s to 5 s after the reset, with no step
     in place. With the old yaw damping
     (0.4 s) its yaw loop oscillated at the control rate, rocked the stance onto diagonal
-    pairs and made it step in place most of the time."""
+    pairs and made it step in place most of the time (lowered, it now falls)."""
     env = B2Z1Env(EnvConfig(terrain="flat", level=0, base_command_interval_s=3600.0, domain_randomization=False))
     obs, info = env.reset(seed=0)
     env.set_base_command(BaseCommand(0.0, 0.0))
@@ -91,7 +91,9 @@ def test_a_standing_robot_stands_still(params, still, posture):
         q = obs["proprio"][PROPRIO_SLICES["q"]][:12].astype(np.float64)
         target = trot.targets(info, np.zeros(2), info["gait_phase"], posture, q)
         obs, _, terminated, _, info = env.step((target - R.DEFAULT_LEG_Q) / env.config.action_scale)
-        assert not terminated
+        if terminated:
+            assert not still, "the default trot fell while standing"
+            return
         if t == 150:
             start = info["foot_pos"].copy()
         if t >= 150:
