@@ -1,6 +1,7 @@
-"""Where a policy's E_v comes from on flat ground (docs/RESULTS.md, "The trot's pose reference
-is hidden from the student"): 20 s flat episodes with the training command and goal
-distributions, tuning seeds 960,000 + i; E_v split into its longitudinal and lateral parts,
+"""Where a policy's E_v comes from on one terrain cell (docs/RESULTS.md, "The trot's pose
+reference is hidden from the student" and "The trot's stance on the stairs"): 20 s episodes
+with the training command and goal distributions, tuning seeds from 960,000 by default;
+E_v split into its longitudinal and lateral parts,
 standing and walking commands, and the time since the command changed.
 
 Usage: .venv/bin/python docs/experiments/ev_breakdown_2026-12-14.py POLICY [EPISODES] [TYPE:LEVEL] [SEED]

@@ -44,7 +44,7 @@ from tawbc_data.sim import robot as R
 from tawbc_data.sim.gait import DUTY_FACTOR, FOOT_PHASE_OFFSETS, GAIT_PERIOD, NOMINAL_FEET
 from tawbc_data.sim.leg_kinematics import ik_kernel, jacobian_kernel
 from tawbc_data.sim.mjcf import CONTROL_DT
-from tawbc_data.sim.rotations import mat_from_quat, mat_from_rpy
+from tawbc_data.sim.rotations import mat_from_quat, mat_from_rpy, rpy_from_mat
 from tawbc_data.sim.sensing import NOMINAL_HEIGHT, fit_plane
 from tawbc_data.sim.terrain import Course, course_height_kernel
 
@@ -265,7 +265,8 @@ def _trot_step(base_pos, base_quat, vel_w, ang_vel_b, feet_w, contact, payload, 
     c, s = np.cos(des_yaw), np.sin(des_yaw)
     slope_fwd = -(normal[0] * c + normal[1] * s) / normal[2]
     des_roll, des_pitch = posture[2], posture[1] - p[_TERRAIN_PITCH] * np.arctan(slope_fwd)
-    roll, pitch = np.arctan2(base_rot[2, 1], base_rot[2, 2]), -np.arcsin(min(max(base_rot[2, 0], -1.0), 1.0))
+    des_rot = mat_from_rpy(des_roll, des_pitch, des_yaw)
+    rpy = rpy_from_mat(base_rot)
 
     # foot targets in the world
     targets_w = feet_w.copy()
@@ -324,7 +325,7 @@ def _trot_step(base_pos, base_quat, vel_w, ang_vel_b, feet_w, contact, payload, 
         # the body; the heading and the push it takes at once (ramped too, they cost tracking)
         b = 1.0 if standing or p[_RAMP] <= 0 else _smooth(foot_phase[k] / DUTY_FACTOR / p[_RAMP])
         d = targets_w[k] - np.array([des_pos[0], des_pos[1], base_pos[2] + b * (des_pos[2] - base_pos[2])])
-        rot = mat_from_rpy(roll + b * (des_roll - roll), pitch + b * (des_pitch - pitch), des_yaw)
+        rot = des_rot if b >= 1.0 else mat_from_rpy(rpy[0] + b * (des_roll - rpy[0]), rpy[1] + b * (des_pitch - rpy[1]), des_yaw)
         for i in range(3):
             targets_b[0, k, i] = d[0] * rot[0, i] + d[1] * rot[1, i] + d[2] * rot[2, i]
     q = ik_kernel(targets_b)[0]
