@@ -232,3 +232,27 @@ def test_a_just_landed_stance_foot_turns_the_body_at_once():
     turn = np.angle(np.exp(1j * (angles[1] - angles[0])))  # FL and RR just down, FR and RL late
     assert np.all(turn < -0.05)  # the feet swept back against the turn: the body turns left
     np.testing.assert_allclose(turn[[0, 3]], turn[[1, 2]].mean(), rtol=0.2)
+
+
+@pytest.mark.parametrize(("params", "fast"), [(TrotParams(), True), (TrotParams(behind_height=0.0, behind_pitch=0.0), False)])
+def test_walking_backward_up_a_flight_the_base_rises_and_keeps_its_speed(params, fast):
+    """Backward up level-5 stairs, square-on from the tile's centre: the knees bend backward,
+    so with the base at its usual height the shins meet the step behind and the robot barely
+    moves (about -0.16 m/s of -0.5); raised and pitched where the ground rises toward the
+    rear, it keeps most of its speed."""
+    env = B2Z1Env(EnvConfig(terrain="stairs_up", level=5, base_command_interval_s=3600.0, domain_randomization=False))
+    speeds = []
+    for seed in (0, 1):
+        obs, info = env.reset(seed=seed, options={"spawn": (0.0, 0.0, 0.0)})
+        env.set_base_command(BaseCommand(-0.5, 0.0))
+        trot = Trot(env.course, params)
+        start = None
+        for t in range(300):
+            q = obs["proprio"][PROPRIO_SLICES["q"]][:12].astype(np.float64)
+            target = trot.targets(info, np.array([-0.5, 0.0]), info["gait_phase"], BodyPosture(), q)
+            obs, _, terminated, _, info = env.step((target - R.DEFAULT_LEG_Q) / env.config.action_scale)
+            assert not terminated
+            if t == 50:
+                start = env.base_pos.copy()
+        speeds.append(-(env.base_pos[0] - start[0]) / (250 * 0.02))  # heading 0: backward is -x
+    assert (min(speeds) > 0.3) if fast else (max(speeds) < 0.3), speeds

@@ -15,7 +15,10 @@ that it can label states another policy visited:
 
 - ground: the plane through the four latest touchdown points (the feet's own map of the
   ground); the desired base sits ``BodyPosture.height`` above it, pitched with it by
-  ``TrotParams.terrain_pitch`` on top of the posture's own pitch and roll;
+  ``TrotParams.terrain_pitch`` on top of the posture's own pitch and roll; where the ground
+  rises toward the rear (walking backward up a flight, forward down one) the base also rises
+  and pitches further nose down with that slope (``behind_height``, ``behind_pitch``,
+  low-passed): the knees bend backward, and the shins met the step behind;
 - stance feet stay where they are in the world and are mapped into the desired base
   frame, which leads the actual one by the commanded motion over a short horizon (with
   velocity damping; the push capped at ``max_push`` and at ``push_per_friction`` x the
@@ -83,6 +86,9 @@ class TrotParams:
     late_start: float = 0.15  # share of a swing past which a foot waits for its next swing to start
     push_per_friction: float = 0.07  # m of push per unit of foot friction, up to max_push (0: max_push at any friction)
     stance_ramp: float = 1.0  # share of a stance over which a foot takes up the roll, pitch and height correction (0: at once)
+    behind_height: float = 0.12  # m of base height per unit of ground slope rising toward the rear (0: off)
+    behind_pitch: float = 0.3  # extra share of that slope the base pitches with, nose down (0: off)
+    behind_tau: float = 0.3  # s: time constant of the low-pass on that slope
 
 
 @dataclass
@@ -117,6 +123,7 @@ class Trot:
         self._started = np.zeros(1, dtype=np.bool_)
         self._foothold = np.zeros((4, 2))  # each swing's planned foothold
         self._landed = np.ones(4, dtype=np.bool_)  # down since its stance began
+        self._behind = np.zeros(1)  # low-passed ground slope rising toward the rear
         self._posture: np.ndarray | None = None  # the posture followed: the asked one, rate-limited
 
     def _follow(self, posture: BodyPosture) -> np.ndarray:
@@ -160,6 +167,7 @@ class Trot:
             self._started,
             self._foothold,
             self._landed,
+            self._behind,
         )
 
 
@@ -171,6 +179,7 @@ _REF_GAIN, _YAW_GAIN, _YAW_DAMP, _VEL_DAMP = _P["ref_gain"], _P["yaw_gain"], _P[
 _XY_SLACK, _YAW_SLACK, _REACH_DOWN, _EDGE = _P["xy_slack"], _P["yaw_slack"], _P["reach_down"], _P["edge_margin"]
 _TERRAIN_PITCH, _SAMPLES, _UNDER = _P["terrain_pitch"], _P["path_samples"], _P["set_down_under_foot"]
 _LATE_START, _PUSH_MU, _RAMP = _P["late_start"], _P["push_per_friction"], _P["stance_ramp"]
+_BEHIND_H, _BEHIND_P, _BEHIND_TAU = _P["behind_height"], _P["behind_pitch"], _P["behind_tau"]
 _ORDERED_SHIFTS = np.ascontiguousarray(EDGE_SHIFTS[EDGE_ORDER])
 _TOTAL_MASS = R.total_mass()
 
@@ -190,7 +199,8 @@ def _height1(x, y, course_args):
 
 @numba.njit(cache=True)
 def _trot_step(base_pos, base_quat, vel_w, ang_vel_b, feet_w, contact, payload, friction, command, gait_on, phase, posture,
-               q_leg, p, perceptive, course_args, ref, liftoff, touchdown, was_stance, started, foothold, landed):  # fmt: skip
+               q_leg, p, perceptive, course_args, ref, liftoff, touchdown, was_stance, started, foothold, landed,
+               behind_f):  # fmt: skip
     base_rot = mat_from_quat(base_quat)
     yaw = np.arctan2(base_rot[1, 0], base_rot[0, 0])
     standing = not gait_on
@@ -261,10 +271,13 @@ def _trot_step(base_pos, base_quat, vel_w, ang_vel_b, feet_w, contact, payload, 
     des_yaw = yaw + command[1] * p[_LEAD] + p[_YAW_GAIN] * yaw_err - p[_YAW_DAMP] * (yaw_rate - command[1])
     normal, offset = fit_plane(touchdown)
     ground_z = -(offset + normal[0] * lead[0] + normal[1] * lead[1]) / normal[2]
-    des_pos = np.array([lead[0], lead[1], ground_z + posture[0]])
     c, s = np.cos(des_yaw), np.sin(des_yaw)
     slope_fwd = -(normal[0] * c + normal[1] * s) / normal[2]
-    des_roll, des_pitch = posture[2], posture[1] - p[_TERRAIN_PITCH] * np.arctan(slope_fwd)
+    behind_f[0] += CONTROL_DT / (p[_BEHIND_TAU] + CONTROL_DT) * (max(-slope_fwd, 0.0) - behind_f[0])
+    behind = behind_f[0]  # the ground rises toward the rear: the shins meet the step behind
+    des_pos = np.array([lead[0], lead[1], ground_z + posture[0] + p[_BEHIND_H] * behind])
+    des_roll = posture[2]
+    des_pitch = posture[1] - p[_TERRAIN_PITCH] * np.arctan(slope_fwd) + p[_BEHIND_P] * np.arctan(behind)
     des_rot = mat_from_rpy(des_roll, des_pitch, des_yaw)
     rpy = rpy_from_mat(base_rot)
 
