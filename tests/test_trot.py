@@ -10,6 +10,7 @@ from tawbc_data.sim import robot as R
 from tawbc_data.sim.commands import BaseCommand
 from tawbc_data.sim.env import B2Z1Env, EnvConfig
 from tawbc_data.sim.leg_kinematics import foot_positions
+from tawbc_data.sim.mjcf import CONTROL_DT
 from tawbc_data.sim.observation import PROPRIO_SLICES
 
 
@@ -254,5 +255,5 @@ def test_walking_backward_up_a_flight_the_base_rises_and_keeps_its_speed(params,
             assert not terminated
             if t == 50:
                 start = env.base_pos.copy()
-        speeds.append(-(env.base_pos[0] - start[0]) / (250 * 0.02))  # heading 0: backward is -x
+        speeds.append(-(env.base_pos[0] - start[0]) / (250 * CONTROL_DT))  # heading 0: backward is -x
     assert (min(speeds) > 0.3) if fast else (max(speeds) < 0.3), speeds
