@@ -21,7 +21,6 @@ interpolates these scores and takes the best posture, less ``LAM`` x its movemen
 
 import argparse
 import itertools
-import math
 import sys
 import time
 from multiprocessing import Pool
