@@ -11,7 +11,7 @@ interpolates these scores and takes the best posture, less ``LAM`` x its movemen
     # 1. scores: K = 8 deltas per cell, all module postures (about 5 minutes on 2 cores)
     .venv/bin/python docs/experiments/reach_score_map_2026-12-14.py raw /tmp/raw8.npy 8
     # 2. kinematics on 400 goals of the sampler: the module map against the variant
-    .venv/bin/python docs/experiments/reach_score_map_2026-12-14.py kin /tmp/raw8.npy 400 2 --lam 0.01
+    .venv/bin/python docs/experiments/reach_score_map_2026-12-14.py kin /tmp/raw8.npy 400 2 --lam 0.01 --werr 0.5 --best
     # 3. tawbc-eval with the variant in pi_s
     .venv/bin/python docs/experiments/reach_score_map_2026-12-14.py eval /tmp/raw8.npy --lam 0.01 --werr 0.5 -- \\
         --policy wbc --terrain flat --levels 0-9 --episodes 20 --seed 965000 --out /tmp/am/flat
@@ -78,11 +78,18 @@ class ScoreMap(M.ReachMap):
         return M.POSTURES[int(np.argmax(s - self.cost))]
 
 
-def kinematics(raw_path: str, n: int, seed: int, lam: float, werr: float) -> None:
-    """Share of n sampled goals (off the cells, random orientation deltas) each map's posture reaches."""
+# the wide grid of reach_map_variants_2026-12-14.py: the module's, lowering to 0.15 m and pitching to 0.6 rad
+WIDE = np.array(list(itertools.product((-0.15, *M.HEIGHTS), (*M.PITCHES, 0.6), M.ROLLS)))
+IN_MODULE = np.isin(WIDE[:, 0], M.HEIGHTS) & np.isin(WIDE[:, 1], M.PITCHES)
+
+
+def kinematics(raw_path: str, n: int, seed: int, lam: float, werr: float, best: bool) -> None:
+    """Share of n sampled goals (off the cells, random orientation deltas) each map's posture reaches;
+    ``best``: also the best of the module's postures and of the wide grid, per goal (slow)."""
     rng, solver = np.random.default_rng(seed), M._Solver()
     maps = {"module map": M.ReachMap(), "score map": ScoreMap(scores(raw_path, werr), lam)}
-    hits, base, drawn = dict.fromkeys(maps, 0), np.array([0.0, 0.0, NOMINAL_HEIGHT]), 0
+    hits = dict.fromkeys([*maps, *(("best module posture", "best wide-grid posture") if best else ())], 0)
+    base, drawn = np.array([0.0, 0.0, NOMINAL_HEIGHT]), 0
     while drawn < n:
         l, p, y = (rng.uniform(*r) for r in (C.EE_L_RANGE, C.EE_P_RANGE, C.EE_Y_RANGE))
         pos = C.SPHERE_CENTRE_IN_G + C.spherical_offset(l, p, y)
@@ -94,6 +101,11 @@ def kinematics(raw_path: str, n: int, seed: int, lam: float, werr: float) -> Non
             pst = m.posture(pos, base, 0.0, 0.0, 1.0)
             e_pos, e_rot = solver.error(pos, rot, pst.height - NOMINAL_HEIGHT, pst.pitch, pst.roll)
             hits[name] += e_pos <= REACH_POS_TOL and e_rot <= REACH_ROT_TOL
+        if best:
+            errs = np.array([solver.error(pos, rot, *posture) for posture in WIDE])
+            ok = (errs[:, 0] <= REACH_POS_TOL) & (errs[:, 1] <= REACH_ROT_TOL)
+            hits["best module posture"] += ok[IN_MODULE].any()
+            hits["best wide-grid posture"] += ok.any()
     print({name: round(h / n, 3) for name, h in hits.items()}, f"of {n} goals")
 
 
@@ -105,9 +117,9 @@ def hull(runs: list[str]) -> None:
     for run in runs:
         cols = T.read(f"{run}/{T.FILE_NAME}")
         standing = cols["mode"] == "standing"
-        pts, ok = T.targets_s(cols)[standing], T.reached(cols)[standing]
-        v_all, v_ok = convex_hull_volume(pts), convex_hull_volume(pts[ok])
-        print(f"{run}: all {len(pts)} targets {v_all:.3f} m^3, reached {int(ok.sum())} {v_ok:.3f} m^3 ({v_ok / v_all:.0%})")
+        v_all, ws = convex_hull_volume(T.targets_s(cols)[standing]), T.workspace(cols, standing)
+        print(f"{run}: all {ws['targets']} targets {v_all:.3f} m^3, reached {ws['reached']} {ws['volume']:.3f} m^3 "
+              f"({ws['volume'] / v_all:.0%})")  # fmt: skip
 
 
 if __name__ == "__main__":
@@ -126,6 +138,7 @@ if __name__ == "__main__":
         if name == "kin":
             s.add_argument("n", type=int)
             s.add_argument("seed", type=int)
+            s.add_argument("--best", action="store_true")
         s.add_argument("--lam", type=float, default=0.01)
         s.add_argument("--werr", type=float, default=0.0)
     args = parser.parse_args(argv)
@@ -134,7 +147,7 @@ if __name__ == "__main__":
     elif args.cmd == "hull":
         hull(args.runs)
     elif args.cmd == "kin":
-        kinematics(args.raw, args.n, args.seed, args.lam, args.werr)
+        kinematics(args.raw, args.n, args.seed, args.lam, args.werr, args.best)
     else:
         W._shared_map = lambda: ScoreMap(scores(args.raw, args.werr), args.lam)
         from tawbc_data.evaluate import main

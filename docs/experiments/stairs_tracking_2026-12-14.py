@@ -42,7 +42,7 @@ EDGE_NEAR = 0.045  # m
 def episode(env: B2Z1Env, policy: LocoExpert, seed: int) -> dict:
     obs, info = env.reset(seed=seed)
     policy.reset(1)
-    rec: dict[str, list] = {k: [] for k in ("lon", "lat", "vx", "wz", "walk", "force", "vel", "pos", "phase", "on")}
+    rec: dict[str, list] = {k: [] for k in ("lon", "lat", "vx", "wz", "walk", "yaw", "force", "vel", "pos", "phase", "on")}
     last, since, prev_feet = None, 0, info["foot_pos"].copy()
     for _ in range(env.max_steps):
         mean, _ = policy.act(batch_obs([obs]), [info])
@@ -54,6 +54,7 @@ def episode(env: B2Z1Env, policy: LocoExpert, seed: int) -> dict:
         rec["lon"].append(c * v[0] + s * v[1] - cmd.v_x)
         rec["lat"].append(-s * v[0] + c * v[1])
         rec["vx"].append(cmd.v_x)
+        rec["yaw"].append(env.yaw)
         rec["wz"].append(cmd.yaw_rate)
         rec["walk"].append(not cmd.standing and since > SETTLED)
         rec["force"].append(info["contact_forces"])
@@ -95,6 +96,9 @@ def contacts(env: B2Z1Env, ep: dict, tally: dict) -> None:
             slips = [(a + start + 1) for a, b in _runs(sliding[start + 1 : end, k]) if b - a >= SLIP_FRAMES]
             if impact[start:end, k].any():
                 tally["impact"] += 1
+                # when in the foot's cycle the contact began: a landing, a later touch, or in the swing
+                tally["impact begun " + ("in the swing" if in_swing[start] else "at phase < 0.2" if foot_phase[start] < 0.2
+                                         else "later in the stance")] += 1  # fmt: skip
             elif slips:
                 tally["landing slip" if slips[0] == start + 1 else "later slip"] += 1
             else:
@@ -131,14 +135,15 @@ def main() -> None:
         policy = LocoExpert(env.course, params=params)
         tally: dict[str, int] = dict.fromkeys(
             ("phases", "impact", "landing slip", "later slip", "near an edge", "touchdowns", "2+ steps late",
-             "4+ steps late", "of them a second touch"), 0)  # fmt: skip
+             "4+ steps late", "of them a second touch", "impact begun at phase < 0.2", "impact begun later in the stance",
+             "impact begun in the swing"), 0)  # fmt: skip
         eps, falls = [], 0
         for i in range(args.episodes):
             ep = episode(env, policy, args.seed + i)
             falls += ep["fell"]
             contacts(env, ep, tally)
             eps.append(ep)
-        a = {k: np.concatenate([e[k] for e in eps]) for k in ("lon", "lat", "lon_m", "lat_m", "vx", "wz", "walk")}
+        a = {k: np.concatenate([e[k] for e in eps]) for k in ("lon", "lat", "lon_m", "lat_m", "vx", "wz", "walk", "yaw")}
         w = a["walk"]
         if w.sum() < CYCLE:
             raise SystemExit(f"{cell}: no settled walking in {args.episodes} episodes; run more")
@@ -154,10 +159,21 @@ def main() -> None:
         coef = np.polyfit(turn, a["lat_m"][w], 1)
         r2 = 1 - np.var(a["lat_m"][w] - np.polyval(coef, turn)) / np.var(a["lat_m"][w])
         print(f"    cycle-mean lateral error = {coef[0]:+.3f} s x (w_cmd v_x) {coef[1]:+.3f}: R^2 {r2:.2f}")
+        if terrain.startswith("stairs"):  # the drift against the heading's angle to the flight (uphill +x on up tiles)
+            up = -np.sin(a["yaw"][w]) * (1 if terrain.endswith("up") else -1)  # lateral share of the uphill direction
+            coef = np.polyfit(up, a["lat_m"][w], 1)
+            r2 = 1 - np.var(a["lat_m"][w] - np.polyval(coef, up)) / np.var(a["lat_m"][w])
+            print(f"    cycle-mean lateral error = {coef[0]:+.3f} x (lateral share of uphill) {coef[1]:+.3f}: R^2 {r2:.2f}")
+            for lo, hi in ((0.0, 0.3), (0.3, 0.7), (0.7, 1.01)):
+                m = (np.abs(up) >= lo) & (np.abs(up) < hi)
+                print(f"    |lateral share of uphill| {lo}-{hi}: mean |lateral| {np.abs(a['lat_m'][w][m]).mean():.3f}, "
+                      f"E_v {err[w][m].mean():.3f}")  # fmt: skip
         unexpected = tally["impact"] + tally["landing slip"] + tally["later slip"]
         print(f"    r_c {100 * unexpected / max(tally['phases'], 1):.1f} % of {tally['phases']} phases: impacts "
               f"{tally['impact']}, landing slips {tally['landing slip']}, later slips {tally['later slip']}; "
-              f"{tally['near an edge']} within {100 * EDGE_NEAR:.1f} cm of a step")  # fmt: skip
+              f"{tally['near an edge']} within {100 * EDGE_NEAR:.1f} cm of a step; impacts begun at phase < 0.2 "
+              f"{tally['impact begun at phase < 0.2']}, later in the stance {tally['impact begun later in the stance']}, "
+              f"in the swing {tally['impact begun in the swing']}")  # fmt: skip
         print(f"    touchdowns {tally['touchdowns']}: 2+ steps late {tally['2+ steps late']}, 4+ steps late "
               f"{tally['4+ steps late']} (of them a second touch {tally['of them a second touch']})")  # fmt: skip
 
