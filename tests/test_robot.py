@@ -156,3 +156,22 @@ def test_sensors_report_orientation_angular_velocity_and_foot_forces():
     assert np.hypot(total[0], total[1]) < 0.02 * weight
     assert d.sensordata[adr["trunk_contact"]] == 0
     assert d.ncon <= 8  # four feet on boxes: lean contacts
+
+
+def test_default_com_is_the_models_and_the_nominal_feet_centre_under_it():
+    from tawbc_data.sim.gait import DEFAULT_FEET, NOMINAL_FEET
+
+    model = _model()
+    d = mujoco.MjData(model)
+    d.qpos[2] = R.default_standing_height()
+    for names, values in ((R.LEG_JOINTS, R.DEFAULT_LEG_Q), (R.ARM_JOINTS, R.DEFAULT_ARM_Q)):
+        for n, v in zip(names, values, strict=True):
+            d.qpos[model.jnt_qposadr[_jid(model, n)]] = v
+    mujoco.mj_forward(model, d)
+    trunk = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "trunk")
+    com_base = d.xmat[trunk].reshape(3, 3).T @ (d.subtree_com[trunk] - d.xpos[trunk])
+    np.testing.assert_allclose(com_base, R.DEFAULT_COM, atol=1e-3)
+    # the arm on the trunk's front puts the centre of mass ahead of the hips' centre
+    assert NOMINAL_FEET[:, 0].mean() - DEFAULT_FEET[:, 0].mean() > 0.02
+    np.testing.assert_allclose(NOMINAL_FEET[:, :2].mean(axis=0), R.DEFAULT_COM[:2], atol=1e-9)
+    np.testing.assert_allclose(NOMINAL_FEET[:, 2], DEFAULT_FEET[:, 2])

@@ -26,7 +26,14 @@ from tawbc_data.sim.leg_kinematics import foot_positions
 GAIT_PERIOD = 0.6  # s
 DUTY_FACTOR = 0.58  # share of a foot's cycle in stance: brief four-foot support at each switch
 FOOT_PHASE_OFFSETS = np.array([0.0, 0.5, 0.5, 0.0])  # FL, FR, RL, RR
-NOMINAL_FEET = foot_positions(R.DEFAULT_LEG_Q.reshape(4, 3))  # foot centres in the base frame, default pose
+DEFAULT_FEET = foot_positions(R.DEFAULT_LEG_Q.reshape(4, 3))  # foot centres in the base frame, default pose
+# the feet's nominal places (base frame): the default pose's, moved horizontally so that
+# their centre lies under the robot's centre of mass, 3 cm ahead of the default one. Then
+# both diagonal pairs' support lines pass under it and gravity does not tip the body about
+# them at each half stride: on flat ground the trot's lateral sway and E_v dropped by
+# about 15 % (docs/RESULTS.md, "The feet centred under the centre of mass")
+NOMINAL_FEET = DEFAULT_FEET.copy()
+NOMINAL_FEET[:, :2] += np.array(R.DEFAULT_COM[:2]) - DEFAULT_FEET[:, :2].mean(axis=0)
 RESTEP_DISTANCE = 0.08  # m: standing, a foot this far from its nominal place turns the gait on for a cycle
 
 

@@ -159,6 +159,10 @@ ARM_FORWARD = (0.0, 1.5, -1.0, -0.54, 0.0, 0.0)  # EE (0.50, 0, 0.41)
 DEFAULT_LEG_ANGLES = {"hip": 0.0, "thigh": 0.8, "calf": -1.5}
 DEFAULT_LEG_Q = np.array([DEFAULT_LEG_ANGLES[p] for _ in LEGS for p in LEG_PARTS])
 DEFAULT_ARM_Q = np.array(ARM_HOME)
+# the whole robot's centre of mass in the base frame at the default leg and arm pose, no
+# payload (m): the MJCF's, to 1 mm (tests/test_robot.py); the feet's nominal places are
+# centred under it (sim.gait.NOMINAL_FEET)
+DEFAULT_COM = (0.0052, 0.0023, 0.0094)
 SPAWN_HEIGHT = 0.58
 
 
