@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The experts with the feet centred under the centre of mass, on the held-out seeds of
+# The experts on the trot of 2026-12-15 (feet centred under the centre of mass, E=runs/experts_m;
+# then lateral damping, E=runs/experts_n), on the held-out seeds of
 # experts_2026-12-14e.sh (1,200,000; a cell's seeds do not depend on the type, so one type
 # at a time matches a --terrain mix run): pi_l per terrain type and BL+IK on the stairs
 # (20 episodes per cell, 4 EE targets per episode), pi_s on quasi-level ground (20 episodes

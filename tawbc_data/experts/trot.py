@@ -21,7 +21,7 @@ that it can label states another policy visited:
   low-passed): the knees bend backward, and the shins met the step behind;
 - stance feet stay where they are in the world and are mapped into the desired base
   frame, which leads the actual one by the commanded motion over a short horizon (with
-  velocity damping; the push capped at ``max_push`` and at ``push_per_friction`` x the
+  velocity damping, stronger across the heading; the push capped at ``max_push`` and at ``push_per_friction`` x the
   foot friction, since the stance legs' horizontal force grows with it and a full push
   slid the feet on slippery ground): leg IK of those points moves the body; a stance
   foot takes up the roll, pitch and height part of that frame gradually over its stance
@@ -73,7 +73,7 @@ class TrotParams:
     ref_gain: float = 0.3  # share of the position-reference error added to the lead
     yaw_gain: float = 1.0  # share of the heading-reference error added to the lead
     yaw_damping: float = 0.2  # s: heading lead taken off per rad/s of yaw-rate error (0.4 made the yaw loop oscillate)
-    vel_damping: float = 0.05  # s: position lead taken off per m/s of velocity error
+    vel_damping: float = 0.1  # s: position lead taken off per m/s of velocity error
     xy_slack: float = 0.04  # m: the position reference stays this close to the base
     yaw_slack: float = 0.05  # rad: the heading reference stays this close to the base
     reach_down: float = 0.02  # m per step a late stance foot is pushed down
@@ -89,6 +89,7 @@ class TrotParams:
     behind_height: float = 0.12  # m of base height per unit of ground slope rising toward the rear (0: off)
     behind_pitch: float = 0.3  # extra share of that slope the base pitches with, nose down (0: off)
     behind_tau: float = 0.3  # s: time constant of the low-pass on that slope
+    lat_damping: float = 0.1  # s: taken off on top of that per m/s of lateral velocity (heading frame)
 
 
 @dataclass
@@ -180,6 +181,7 @@ _XY_SLACK, _YAW_SLACK, _REACH_DOWN, _EDGE = _P["xy_slack"], _P["yaw_slack"], _P[
 _TERRAIN_PITCH, _SAMPLES, _UNDER = _P["terrain_pitch"], _P["path_samples"], _P["set_down_under_foot"]
 _LATE_START, _PUSH_MU, _RAMP = _P["late_start"], _P["push_per_friction"], _P["stance_ramp"]
 _BEHIND_H, _BEHIND_P, _BEHIND_TAU = _P["behind_height"], _P["behind_pitch"], _P["behind_tau"]
+_LAT_DAMP = _P["lat_damping"]
 _ORDERED_SHIFTS = np.ascontiguousarray(EDGE_SHIFTS[EDGE_ORDER])
 _TOTAL_MASS = R.total_mass()
 
@@ -262,6 +264,11 @@ def _trot_step(base_pos, base_quat, vel_w, ang_vel_b, feet_w, contact, payload, 
     for i in range(2):
         lead[i] = (base_pos[i] + v_cmd[i] * p[_LEAD] + p[_REF_GAIN] * (ref[i] - base_pos[i])
                    - p[_VEL_DAMP] * (vel_w[i] - v_cmd[i]))  # fmt: skip
+    # damped harder across the heading, where no command asks for speed: with the feet centred
+    # under the centre of mass this cut the drift on the stairs without more falls (docs/RESULTS.md)
+    v_lat = -np.sin(yaw) * vel_w[0] + np.cos(yaw) * vel_w[1]
+    lead[0] += p[_LAT_DAMP] * v_lat * np.sin(yaw)
+    lead[1] -= p[_LAT_DAMP] * v_lat * np.cos(yaw)
     px, py = lead[0] - base_pos[0], lead[1] - base_pos[1]
     n_push = np.hypot(px, py)
     max_push = min(p[_MAX_PUSH], p[_PUSH_MU] * friction) if p[_PUSH_MU] > 0 else p[_MAX_PUSH]
