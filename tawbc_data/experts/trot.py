@@ -260,15 +260,15 @@ def _trot_step(base_pos, base_quat, vel_w, ang_vel_b, feet_w, contact, payload, 
         cy = my - (base_rot[1, 0] * fx + base_rot[1, 1] * fy)
         ref[0] = base_pos[0] + min(max(cx - base_pos[0], -p[_XY_SLACK]), p[_XY_SLACK])
         ref[1] = base_pos[1] + min(max(cy - base_pos[1], -p[_XY_SLACK]), p[_XY_SLACK])
+    # velocity damping, harder across the heading, where no command asks for speed: with the
+    # feet centred under the centre of mass this cut the drift on the stairs (docs/RESULTS.md)
+    v_lat = -np.sin(yaw) * vel_w[0] + np.cos(yaw) * vel_w[1]
+    damp = np.empty(2)
+    damp[0] = p[_VEL_DAMP] * (vel_w[0] - v_cmd[0]) - p[_LAT_DAMP] * v_lat * np.sin(yaw)
+    damp[1] = p[_VEL_DAMP] * (vel_w[1] - v_cmd[1]) + p[_LAT_DAMP] * v_lat * np.cos(yaw)
     lead = np.empty(2)
     for i in range(2):
-        lead[i] = (base_pos[i] + v_cmd[i] * p[_LEAD] + p[_REF_GAIN] * (ref[i] - base_pos[i])
-                   - p[_VEL_DAMP] * (vel_w[i] - v_cmd[i]))  # fmt: skip
-    # damped harder across the heading, where no command asks for speed: with the feet centred
-    # under the centre of mass this cut the drift on the stairs without more falls (docs/RESULTS.md)
-    v_lat = -np.sin(yaw) * vel_w[0] + np.cos(yaw) * vel_w[1]
-    lead[0] += p[_LAT_DAMP] * v_lat * np.sin(yaw)
-    lead[1] -= p[_LAT_DAMP] * v_lat * np.cos(yaw)
+        lead[i] = base_pos[i] + v_cmd[i] * p[_LEAD] + p[_REF_GAIN] * (ref[i] - base_pos[i]) - damp[i]
     px, py = lead[0] - base_pos[0], lead[1] - base_pos[1]
     n_push = np.hypot(px, py)
     max_push = min(p[_MAX_PUSH], p[_PUSH_MU] * friction) if p[_PUSH_MU] > 0 else p[_MAX_PUSH]
