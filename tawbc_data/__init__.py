@@ -14,14 +14,13 @@ from gymnasium.envs.registration import register
 __version__ = "0.1.0"
 
 
-def _numba_cache_dir() -> Path:
+def numba_cache_dir(root: Path = Path(__file__).parent) -> Path:
     """numba keys a cached kernel on its own file's timestamp, and compiles the globals it
     reads into it: a kernel reading another module's constant (the trot reads
     ``sim.gait.NOMINAL_FEET``) kept loading with the old value after that module changed.
     Naming the cache by a hash of every source of the package makes any edit start a
     fresh one (about 15 s of compiling). ``NUMBA_CACHE_DIR`` set by the user wins."""
     digest = hashlib.sha1()
-    root = Path(__file__).parent
     for path in sorted(root.rglob("*.py")):
         digest.update(path.relative_to(root).as_posix().encode())
         digest.update(path.read_bytes())
@@ -30,6 +29,6 @@ def _numba_cache_dir() -> Path:
 
 
 if not numba.config.CACHE_DIR:  # read when each kernel module is imported, after this
-    numba.config.CACHE_DIR = str(_numba_cache_dir())
+    numba.config.CACHE_DIR = str(numba_cache_dir())
 
 register(id="tawbc/B2Z1-v0", entry_point="tawbc_data.sim.env:B2Z1Env")

@@ -14,11 +14,12 @@ from tawbc_data.sim.mjcf import CONTROL_DT
 from tawbc_data.sim.observation import PROPRIO_SLICES
 
 
-def _walk(terrain, level, command, seed, seconds=5.0, blind=False):
+def _walk(terrain, level, command, seed, seconds=5.0, blind=False, params=TrotParams(), lateral=None):
+    """(fell, E_v, E_yaw) after the first second; ``lateral``, a list, collects |v_lat| (heading frame)."""
     env = B2Z1Env(EnvConfig(terrain=terrain, level=level, base_command_interval_s=3600.0, episode_length_s=seconds))
     obs, info = env.reset(seed=seed)
     env.set_base_command(BaseCommand(*command))
-    trot = Trot(None if blind else env.course)
+    trot = Trot(None if blind else env.course, params)
     e_v, e_yaw, fell = [], [], False
     for t in range(int(seconds / 0.02)):
         q = obs["proprio"][PROPRIO_SLICES["q"]][:12].astype(np.float64)
@@ -29,6 +30,8 @@ def _walk(terrain, level, command, seed, seconds=5.0, blind=False):
             v = info["base_lin_vel"]
             e_v.append(np.hypot(c * v[0] + s * v[1] - command[0], -s * v[0] + c * v[1]))
             e_yaw.append(abs(env.base_rot[2] @ info["base_ang_vel"] - command[1]))
+            if lateral is not None:
+                lateral.append(abs(-s * v[0] + c * v[1]))
         if terminated or truncated:
             fell = bool(terminated)
             break
@@ -41,6 +44,19 @@ def test_trots_on_flat_ground_at_the_commanded_velocity(command):
         fell, e_v, e_yaw = _walk("flat", 5, command, seed)
         assert not fell
         assert e_v < 0.08 and e_yaw < 0.1, (command, seed, e_v, e_yaw)
+
+
+def test_lateral_damping_cuts_the_sideways_drift_on_stairs():
+    """Across the heading no command asks for speed: the trot damps lateral velocity harder
+    (``lat_damping``), and walking up a flight the base drifts sideways less than without."""
+    drift = {}
+    for name, params in (("damped", TrotParams()), ("undamped", TrotParams(lat_damping=0.0))):
+        lateral: list[float] = []
+        for seed in (0, 1):
+            fell, _, _ = _walk("stairs_up", 4, (0.5, 0.2), seed, lateral=lateral, params=params)
+            assert not fell, (name, seed)
+        drift[name] = float(np.mean(lateral))
+    assert drift["damped"] < 0.85 * drift["undamped"], drift
 
 
 def test_climbs_and_descends_low_stairs():
