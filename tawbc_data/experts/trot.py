@@ -21,18 +21,19 @@ that it can label states another policy visited:
   low-passed): the knees bend backward, and the shins met the step behind;
 - stance feet stay where they are in the world and are mapped into the desired base
   frame, which leads the actual one by the commanded motion over a short horizon (with
-  velocity damping, stronger across the heading; the push capped at ``max_push`` and at ``push_per_friction`` x the
-  foot friction, since the stance legs' horizontal force grows with it and a full push
-  slid the feet on slippery ground): leg IK of those points moves the body; a stance
+  velocity damping, stronger across the heading; the push capped at ``max_push`` and at
+  ``push_per_friction`` x the foot friction, since the stance legs' horizontal force grows
+  with it and a full push slid the feet on slippery ground): leg IK of those points moves the body; a stance
   foot takes up the roll, pitch and height part of that frame gradually over its stance
   (``TrotParams.stance_ramp``: a foot just down, with little load yet, slipped or tipped
   the body when asked for the whole correction at once); each stance foot's weight share
   is folded into its targets as (J^T f) / Kp; a stance foot still in the air is pushed
   down until it finds the ground, on the foothold its swing aimed at (carried along by the
   body instead, late feet slid off the edges of lower steps);
-- swing feet lift, move and set down toward a Raibert foothold (the hip's position at
-  mid-stance plus a velocity-error term); with the terrain known the apex clears the
-  highest terrain on the path and the foothold is moved off stair edges.
+- swing feet lift, move and set down toward a Raibert foothold (the foot's nominal place,
+  ``sim.gait.NOMINAL_FEET``, at mid-stance plus a velocity-error term); with the terrain
+  known the apex clears the highest terrain on the path and the foothold is moved off stair
+  edges.
 """
 
 from __future__ import annotations

@@ -31,7 +31,7 @@ DEFAULT_FEET = foot_positions(R.DEFAULT_LEG_Q.reshape(4, 3))  # foot centres in 
 # their centre lies under the robot's centre of mass, 3 cm ahead of the default one. Then
 # both diagonal pairs' support lines pass under it and gravity does not tip the body about
 # them at each half stride: on flat ground the trot's lateral sway and E_v dropped by
-# about 15 % (docs/RESULTS.md, "The feet centred under the centre of mass")
+# about 13 % (docs/RESULTS.md, "The feet centred under the centre of mass")
 NOMINAL_FEET = DEFAULT_FEET.copy()
 NOMINAL_FEET[:, :2] += np.array(R.DEFAULT_COM[:2]) - DEFAULT_FEET[:, :2].mean(axis=0)
 RESTEP_DISTANCE = 0.08  # m: standing, a foot this far from its nominal place turns the gait on for a cycle
