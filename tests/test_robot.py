@@ -35,13 +35,19 @@ def _jid(model, name):
     return mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, name)
 
 
-def _stand(model, steps):
-    """Default stance on default targets from the FK height; returns data after ``steps``."""
+def _default_pose(model, height):
+    """Data with the base at ``height`` and the legs and arm at their default angles."""
     d = mujoco.MjData(model)
-    d.qpos[2] = R.default_standing_height() + 0.005
+    d.qpos[2] = height
     for names, values in ((R.LEG_JOINTS, R.DEFAULT_LEG_Q), (R.ARM_JOINTS, R.DEFAULT_ARM_Q)):
         for n, v in zip(names, values, strict=True):
             d.qpos[model.jnt_qposadr[_jid(model, n)]] = v
+    return d
+
+
+def _stand(model, steps):
+    """Default stance on default targets from the FK height; returns data after ``steps``."""
+    d = _default_pose(model, R.default_standing_height() + 0.005)
     d.ctrl[:] = np.concatenate([R.DEFAULT_LEG_Q, R.DEFAULT_ARM_Q, [0.0]])
     mujoco.mj_step(model, d, nstep=steps)
     return d
@@ -162,16 +168,12 @@ def test_default_com_is_the_models_and_the_nominal_feet_centre_under_it():
     from tawbc_data.sim.gait import DEFAULT_FEET, NOMINAL_FEET
 
     model = _model()
-    d = mujoco.MjData(model)
-    d.qpos[2] = R.default_standing_height()
-    for names, values in ((R.LEG_JOINTS, R.DEFAULT_LEG_Q), (R.ARM_JOINTS, R.DEFAULT_ARM_Q)):
-        for n, v in zip(names, values, strict=True):
-            d.qpos[model.jnt_qposadr[_jid(model, n)]] = v
+    d = _default_pose(model, R.default_standing_height())
     mujoco.mj_forward(model, d)
     trunk = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "trunk")
     com_base = d.xmat[trunk].reshape(3, 3).T @ (d.subtree_com[trunk] - d.xpos[trunk])
     np.testing.assert_allclose(com_base, R.DEFAULT_COM, atol=1e-3)
-    # the arm on the trunk's front puts the centre of mass ahead of the hips' centre
+    # the arm on the trunk's front puts the centre of mass ahead of the default feet's centre
     assert NOMINAL_FEET[:, 0].mean() - DEFAULT_FEET[:, 0].mean() > 0.02
     np.testing.assert_allclose(NOMINAL_FEET[:, :2].mean(axis=0), R.DEFAULT_COM[:2], atol=1e-9)
     np.testing.assert_allclose(NOMINAL_FEET[:, 2], DEFAULT_FEET[:, 2])

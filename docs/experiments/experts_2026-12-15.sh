@@ -5,7 +5,7 @@
 # at a time matches a --terrain mix run): pi_l per terrain type and BL+IK on the stairs
 # (20 episodes per cell, 4 EE targets per episode), pi_s on quasi-level ground (20 episodes
 # per flat level, 10 targets). Two evaluations at a time; from the repository root, about
-# 12 minutes on the 2 cores. docs/RESULTS.md, "The feet centred under the centre of mass".
+# 8 minutes on the 2 cores. docs/RESULTS.md, "The feet centred under the centre of mass".
 set -euo pipefail
 B=${B:-.venv/bin}
 E=${E:-runs/experts_m}
