@@ -16,10 +16,11 @@ from pathlib import Path
 
 from distill.networks import TERRAIN_ENCODERS, Student, StudentConfig
 from distill.train import Run, TrainConfig, evaluate_student, fit, log
+from tawbc_data.collect import parse_levels, parse_terrain
 from tawbc_data.dataset import DatasetError
 from tawbc_data.dataset.meta import atomic_write_json
 from tawbc_data.sim.commands import GOAL_MODES
-from tawbc_data.sim.terrain import TERRAIN_TYPES
+from tawbc_data.sim.terrain import NUM_LEVELS, TERRAIN_TYPES
 
 DAGGER_DIR = "dagger"
 
@@ -50,6 +51,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--dagger-rounds", type=int, default=0, help="online rounds after the offline one (default 0)")
     p.add_argument("--episodes-per-round", type=int, default=20)
     p.add_argument("--episode-seconds", type=float, default=20.0, help="length of DAgger episodes")
+    p.add_argument(
+        "--dagger-terrain",
+        default="mix",
+        help="terrain of the DAgger rounds: 'mix' (all six types, the default), a type, or types joined by commas "
+        "(drawn uniformly per episode), e.g. where the student falls",
+    )
+    p.add_argument("--dagger-levels", default="0-9", help="terrain levels of the DAgger rounds, A or A-B (default 0-9)")
     p.add_argument("--beta", type=float, default=0.5, help="expert share of the first DAgger round (default 0.5)")
     p.add_argument("--beta-decay", type=float, default=0.5, help="beta of round r = beta * decay^(r-1)")
     p.add_argument(
@@ -88,6 +96,13 @@ def main(argv: list[str] | None = None) -> int:
                 raise ValueError(f"--{name.replace('_', '-')} {getattr(args, name)} is out of range; allowed: >= 0")
         if not 0 <= args.beta <= 1 or not 0 <= args.beta_decay <= 1:
             raise ValueError("--beta and --beta-decay must lie in [0, 1]")
+        try:
+            parse_terrain(args.dagger_terrain)
+        except ValueError as err:
+            raise ValueError(f"--dagger-terrain: {err}") from None
+        text, args.dagger_levels = args.dagger_levels, parse_levels(args.dagger_levels, "--dagger-levels")
+        if not 0 <= args.dagger_levels[0] <= args.dagger_levels[1] < NUM_LEVELS:
+            raise ValueError(f"--dagger-levels {text!r} is out of range; allowed: A-B with 0 <= A <= B <= {NUM_LEVELS - 1}")
     except ValueError as err:
         print(f"tawbc-distill: error: {err}", file=sys.stderr)
         return 2
@@ -192,8 +207,8 @@ def _collect_round(args, run: Run, r: int, beta: float, dagger: Path) -> None:
         return
     config = CollectConfig(
         driver=str(run.round_dir(r - 1)),
-        terrain="mix",
-        levels=(0, 9),
+        terrain=args.dagger_terrain,
+        levels=args.dagger_levels,
         seed=args.seed + 7919 * r,
         episode_length_s=args.episode_seconds,
         goal_sampling=args.goal_sampling,

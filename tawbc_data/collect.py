@@ -51,12 +51,25 @@ DEFAULT_NOISE_RAD, DEFAULT_NOISE_TAU = 0.02, 0.5
 ROBOT_TYPE = "unitree_b2_z1"
 
 
+def parse_terrain(terrain: str) -> tuple[str, ...]:
+    """The terrain types of ``terrain``: "mix" (all six), one type, or distinct types joined by commas."""
+    if terrain == "mix":
+        return TERRAIN_TYPES
+    types = tuple(terrain.split(","))
+    if any(t not in TERRAIN_TYPES for t in types) or len(set(types)) != len(types):
+        raise ValueError(
+            f"terrain {terrain!r} is unknown or repeats a type; allowed: mix, a type, or distinct types joined by "
+            f"commas, of {', '.join(TERRAIN_TYPES)}"
+        )
+    return types
+
+
 @dataclass(frozen=True)
 class CollectConfig:
     """What determines the episodes of a collection run (stored in meta/tawbc.json)."""
 
     driver: str  # a registered policy name, or a tawbc-distill run directory
-    terrain: str = "mix"  # "mix" (all six types) or one type
+    terrain: str = "mix"  # "mix" (all six types), one type, or types joined by commas (drawn uniformly)
     levels: tuple[int, int] = (0, NUM_LEVELS - 1)
     seed: int = 0
     episode_length_s: float = 20.0
@@ -74,8 +87,7 @@ class CollectConfig:
             )
         if not 0.0 <= self.beta <= 1.0:
             raise ValueError(f"beta {self.beta} is out of range; allowed: 0 to 1")
-        if self.terrain != "mix" and self.terrain not in TERRAIN_TYPES:
-            raise ValueError(f"terrain {self.terrain!r} is unknown; allowed: mix, {', '.join(TERRAIN_TYPES)}")
+        parse_terrain(self.terrain)
         lo, hi = self.levels
         if not 0 <= lo <= hi < NUM_LEVELS:
             raise ValueError(f"levels {lo}-{hi} are out of range; allowed: A-B with 0 <= A <= B <= {NUM_LEVELS - 1}")
@@ -107,6 +119,11 @@ class CollectConfig:
         )
 
     @property
+    def terrain_types(self) -> tuple[str, ...]:
+        """The types episodes are drawn from (uniformly)."""
+        return parse_terrain(self.terrain)
+
+    @property
     def driver_name(self) -> str:
         return self.driver if self.driver in POLICY_NAMES else Path(self.driver).name
 
@@ -125,7 +142,8 @@ class EpisodeSpec:
 def plan_episode(config: CollectConfig, index: int) -> EpisodeSpec:
     """Episode ``index`` of the run: a function of (seed, index) alone."""
     rng = np.random.default_rng([config.seed, index])
-    terrain = config.terrain if config.terrain != "mix" else TERRAIN_TYPES[int(rng.integers(len(TERRAIN_TYPES)))]
+    types = config.terrain_types
+    terrain = types[0] if len(types) == 1 else types[int(rng.integers(len(types)))]  # one type: no draw, as before
     level = int(rng.integers(config.levels[0], config.levels[1] + 1))
     return EpisodeSpec(index, int(rng.integers(2**31)), terrain, level)
 
@@ -335,12 +353,12 @@ def _in_order(submit: Callable, indices: list[int], window: int, wait_some: Call
 
 
 # ---------------------------------------------------------------------- CLI
-def _parse_levels(text: str) -> tuple[int, int]:
+def parse_levels(text: str, flag: str = "--levels") -> tuple[int, int]:
     try:
         lo, _, hi = text.partition("-")
         return int(lo), int(hi or lo)
     except ValueError:
-        raise ValueError(f"--levels {text!r} is invalid; allowed: A or A-B with 0 <= A <= B <= {NUM_LEVELS - 1}") from None
+        raise ValueError(f"{flag} {text!r} is invalid; allowed: A or A-B with 0 <= A <= B <= {NUM_LEVELS - 1}") from None
 
 
 def _parse_noise(text: str) -> tuple[float, float]:
@@ -358,7 +376,11 @@ def build_parser() -> argparse.ArgumentParser:
     who.add_argument("--policy", metavar="RUN_DIR", help="a tawbc-distill run directory: its student drives")
     p.add_argument("--episodes", type=int, required=True, help="episodes the dataset holds when done (with --resume: in total)")
     p.add_argument("--out", help="dataset folder (default rollouts/<expert or run name>)")
-    p.add_argument("--terrain", help="a terrain type or 'mix' (default: flat for the wbc experts, mix otherwise)")
+    p.add_argument(
+        "--terrain",
+        help="a terrain type, types joined by commas (drawn uniformly per episode), or 'mix' (all six; "
+        "default: flat for the wbc experts, mix otherwise)",
+    )
     p.add_argument("--levels", default=f"0-{NUM_LEVELS - 1}", help="terrain levels A or A-B, drawn uniformly per episode")
     p.add_argument("--seed", type=int, default=0, help="run seed: episode i depends on (seed, i) only")
     p.add_argument("--episode-seconds", type=float, default=20.0, help="episode length in s (default 20)")
@@ -412,7 +434,7 @@ def config_from_args(args: argparse.Namespace) -> CollectConfig:
     return CollectConfig(
         driver=args.expert or args.policy,
         terrain=args.terrain or DEFAULT_TERRAIN.get(args.expert, "mix"),
-        levels=_parse_levels(args.levels),
+        levels=parse_levels(args.levels),
         seed=args.seed,
         episode_length_s=args.episode_seconds,
         action_noise=noise,

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from conftest import SMALL_RUN
 
-from tawbc_data.collect import CollectConfig, collect, main, plan_episode
+from tawbc_data.collect import CollectConfig, EpisodeSpec, collect, main, plan_episode
 from tawbc_data.dataset import features as F
 from tawbc_data.dataset import load
 from tawbc_data.sim.env import B2Z1Env
@@ -57,6 +57,22 @@ def test_episode_plans_depend_on_seed_and_index_only():
     assert plan_episode(config, 5) != plan_episode(config, 6)
     assert all(0 <= plan_episode(config, i).level <= 4 for i in range(50))
     assert {plan_episode(config, i).terrain for i in range(60)} == set(TERRAIN_TYPES)
+
+
+def test_a_terrain_list_draws_only_its_types_and_one_type_draws_none():
+    config = CollectConfig(driver="loco", terrain="stairs_up,steps", levels=(2, 9), seed=4)
+    plans = [plan_episode(config, i) for i in range(40)]
+    assert {p.terrain for p in plans} == {"stairs_up", "steps"}
+    assert all(2 <= p.level <= 9 for p in plans)
+    # one type: no terrain draw, so the plans of datasets collected before lists existed hold
+    one = CollectConfig(driver="loco", terrain="steps", levels=(2, 9), seed=4)
+    for i in range(5):
+        rng = np.random.default_rng([4, i])
+        level = int(rng.integers(2, 10))
+        assert plan_episode(one, i) == EpisodeSpec(i, int(rng.integers(2**31)), "steps", level)
+    for bad in ("stairs", "steps,steps", "mix,steps", ""):
+        with pytest.raises(ValueError, match="unknown or repeats a type"):
+            CollectConfig(driver="loco", terrain=bad)
 
 
 def test_resume_continues_to_the_same_dataset(tmp_path, small_dataset):

@@ -180,7 +180,8 @@ def test_offline_then_dagger_run_resumes_and_is_a_policy_everywhere(small_datase
     assert [r["round"] for r in run["rounds"]] == [0, 1]
     first = (out / "rounds" / "round_000" / "model.safetensors").read_bytes()
     assert distill_main([*common, "--dagger-rounds", "2"]) == 1  # exists: needs --resume
-    assert distill_main([*common, "--dagger-rounds", "2", "--resume"]) == 0
+    # round 2 on one terrain type and level (DAgger where the student falls)
+    assert distill_main([*common, "--dagger-rounds", "2", "--resume", "--dagger-terrain", "steps", "--dagger-levels", "3"]) == 0
     run = json.loads((out / "run.json").read_text())
     assert [r["round"] for r in run["rounds"]] == [0, 1, 2]
     assert (out / "rounds" / "round_000" / "model.safetensors").read_bytes() == first  # finished rounds untouched
@@ -191,6 +192,7 @@ def test_offline_then_dagger_run_resumes_and_is_a_policy_everywhere(small_datase
     ).read_bytes()
     dagger = load(out / "dagger")
     assert [m["round"] for m in dagger.episode_meta] == [1, 2]
+    assert (dagger.episode_meta[1]["terrain"], dagger.episode_meta[1]["level"]) == ("steps", 3)
     from viz.cli import main as viz_main
 
     assert viz_main([str(out / "dagger"), "--episode", "1", "--out", str(tmp_path / "dagger.rrd")]) == 0  # DAgger data replays
@@ -241,7 +243,11 @@ def test_a_grid_student_trains_on_grid_data_and_is_given_the_grid(small_dataset,
     assert load(tmp_path / "driven").episode_meta[0]["exteroception"] == "grid"
 
 
-BAD_OPTIONS = [("--threads", "threads 0 is out of range"), ("--epochs", "epochs 0 is out of range")]
+BAD_OPTIONS = [
+    ("--threads", "threads 0 is out of range"),
+    ("--epochs", "epochs 0 is out of range"),
+    ("--dagger-terrain", "--dagger-terrain: terrain '0' is unknown"),
+]
 
 
 @pytest.mark.parametrize(("option", "message"), BAD_OPTIONS)
