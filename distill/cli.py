@@ -15,7 +15,7 @@ import sys
 from pathlib import Path
 
 from distill.networks import TERRAIN_ENCODERS, Student, StudentConfig
-from distill.train import Run, TrainConfig, evaluate_student, fit, log
+from distill.train import Run, TrainConfig, evaluate_student, fit, init_student, log
 from tawbc_data.collect import parse_levels, parse_terrain
 from tawbc_data.dataset import DatasetError
 from tawbc_data.dataset.meta import atomic_write_json
@@ -158,7 +158,7 @@ def run_distill(args, student_cfg: StudentConfig, train_cfg: TrainConfig, eval_l
         f"from {len(data.frames.datasets)} datasets"
     )
     if 0 not in done:
-        student = Student(student_cfg)
+        student = init_student(student_cfg, train_cfg.seed)
         student.set_normalization(data.normalization(train_idx))
         bar, on_epoch = progress(0, train_cfg.epochs)
         curves = fit(student, data, train_idx, val_idx, train_cfg, train_cfg.epochs, train_cfg.lr, on_epoch)

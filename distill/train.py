@@ -57,6 +57,14 @@ class TrainConfig:
             raise ValueError(f"val_fraction {self.val_fraction} is out of range; allowed: 0 <= f < 1")
 
 
+def init_student(cfg: StudentConfig, seed: int) -> Student:
+    """A fresh student whose initial weights depend on ``seed`` alone (torch's global RNG is
+    left as it was): with the seeded shuffle of ``fit``, a run's --seed fixes its training."""
+    with torch.random.fork_rng(devices=[]):
+        torch.manual_seed(seed)
+        return Student(cfg)
+
+
 def fit(
     student: Student,
     data: DistillData,

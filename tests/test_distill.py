@@ -15,7 +15,7 @@ from distill.data import DistillData, fall_mask
 from distill.loss import distill_loss, gaussian_kl
 from distill.networks import RingEncoder, Student, StudentConfig, TerrainEncoder
 from distill.policy import RunDirError, StudentPolicy, load_student, save_student
-from distill.train import TrainConfig, fit, validate
+from distill.train import TrainConfig, fit, init_student, validate
 from tawbc_data.dataset import features as F
 from tawbc_data.dataset import load
 from tawbc_data.sim.sensing import RING_COUNTS
@@ -90,6 +90,22 @@ def test_distillation_learns_the_teacher(small_dataset):
     fit(student, data, idx, idx, TrainConfig(epochs=40, batch_size=128, lr=3e-3), epochs=40, lr=3e-3)
     after = validate(student, data, idx, "gated")["val_kl"]
     assert after < 0.2 * before, (before, after)
+
+
+def test_the_seed_fixes_the_initial_weights_and_the_training(small_dataset):
+    cfg = StudentConfig(actor_hidden=(64, 64), adapt_hidden=(64,))
+    data = DistillData.from_paths([small_dataset], 10)
+    idx = torch.arange(len(data))
+    state = torch.random.get_rng_state()
+    trained = []
+    for seed in (3, 3, 4):
+        student = init_student(cfg, seed)
+        student.set_normalization(data.normalization(idx))
+        fit(student, data, idx, idx, TrainConfig(batch_size=256, seed=seed), epochs=1, lr=1e-3)
+        trained.append(student.state_dict())
+    assert torch.equal(torch.random.get_rng_state(), state)  # the global RNG is left alone
+    assert all(torch.equal(trained[0][k], trained[1][k]) for k in trained[0])
+    assert not all(torch.equal(trained[0][k], trained[2][k]) for k in trained[0])
 
 
 def test_checkpoints_round_trip_as_tensors_and_bad_files_get_one_error(small_dataset, tmp_path):
