@@ -20,7 +20,7 @@ from tawbc_data.collect import parse_levels, parse_terrain
 from tawbc_data.dataset import DatasetError
 from tawbc_data.dataset.meta import atomic_write_json
 from tawbc_data.sim.commands import GOAL_MODES
-from tawbc_data.sim.terrain import NUM_LEVELS, TERRAIN_TYPES
+from tawbc_data.sim.terrain import TERRAIN_TYPES
 
 DAGGER_DIR = "dagger"
 
@@ -100,9 +100,7 @@ def main(argv: list[str] | None = None) -> int:
             parse_terrain(args.dagger_terrain)
         except ValueError as err:
             raise ValueError(f"--dagger-terrain: {err}") from None
-        text, args.dagger_levels = args.dagger_levels, parse_levels(args.dagger_levels, "--dagger-levels")
-        if not 0 <= args.dagger_levels[0] <= args.dagger_levels[1] < NUM_LEVELS:
-            raise ValueError(f"--dagger-levels {text!r} is out of range; allowed: A-B with 0 <= A <= B <= {NUM_LEVELS - 1}")
+        args.dagger_levels = parse_levels(args.dagger_levels, "--dagger-levels")
     except ValueError as err:
         print(f"tawbc-distill: error: {err}", file=sys.stderr)
         return 2

@@ -356,9 +356,12 @@ def _in_order(submit: Callable, indices: list[int], window: int, wait_some: Call
 def parse_levels(text: str, flag: str = "--levels") -> tuple[int, int]:
     try:
         lo, _, hi = text.partition("-")
-        return int(lo), int(hi or lo)
+        levels = int(lo), int(hi or lo)
     except ValueError:
         raise ValueError(f"{flag} {text!r} is invalid; allowed: A or A-B with 0 <= A <= B <= {NUM_LEVELS - 1}") from None
+    if not 0 <= levels[0] <= levels[1] < NUM_LEVELS:
+        raise ValueError(f"{flag} {text!r} is out of range; allowed: A or A-B with 0 <= A <= B <= {NUM_LEVELS - 1}")
+    return levels
 
 
 def _parse_noise(text: str) -> tuple[float, float]:

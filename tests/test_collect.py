@@ -89,6 +89,7 @@ def test_cli_errors(tmp_path, small_dataset, capsys):
     assert main(["--expert", "nope", "--episodes", "1", "--out", str(tmp_path / "x")]) == 2
     assert "--expert 'nope' is unknown" in capsys.readouterr().err
     assert main(["--expert", "loco", "--episodes", "1", "--levels", "3-12", "--out", str(tmp_path / "x")]) == 2
+    assert "--levels '3-12' is out of range" in capsys.readouterr().err
     assert main(["--expert", "loco", "--episodes", "1", "--action-noise", "a:b", "--out", str(tmp_path / "x")]) == 2
     same = ["--expert", "wbc", "--terrain", "mix", "--levels", "0-4", "--seed", "3", "--episode-seconds", "2", "--episodes", "5"]
     assert main([*same, "--out", str(small_dataset)]) == 1

@@ -7,7 +7,7 @@
 # evaluations of that student's section: issue 3's protocol (20 episodes per cell, seed
 # 1,200,000) and the mixed course (level 4, 5 episodes, seed 700,000).
 # Usage: [S=...] [E=runs/student_daghard] docs/experiments/dagger_terrain_2026-12-15.sh
-# About 20 minutes of training alone, then about 12 minutes of evaluation.
+# About 20 minutes of training alone, then about 7 minutes of evaluation.
 set -euo pipefail
 B=${B:-.venv/bin}
 S=${S:-runs/student_scale10w_p/students/ta-wbc}
