@@ -129,8 +129,10 @@ def run_distill(args, student_cfg: StudentConfig, train_cfg: TrainConfig, eval_l
         ev = evaluate_student(
             run.round_dir(r), list(TERRAIN_TYPES), eval_levels, args.eval_episodes, args.eval_seed, args.eval_seconds
         )
+        lo, hi = ev["success_ci95"]
         log(
-            f"round {r} held-out: success {ev['success']:.2f}  E_v {ev['E_v']:.3f}  E_eep {ev['E_eep']:.3f}  r_c {ev['r_c']:.1f}%"
+            f"round {r} held-out: success {ev['success']:.2f} (95 % interval {lo:.2f}-{hi:.2f}, {ev['episodes']:.0f} episodes)  "
+            f"E_v {ev['E_v']:.3f}  E_eep {ev['E_eep']:.3f}  r_c {ev['r_c']:.1f}%"
         )
         return ev
 

@@ -253,7 +253,7 @@ def evaluate_student(run_dir: Path, terrains: list[str], levels: list[int], epis
                 EnvConfig(terrain=t, level=level, episode_length_s=seconds, exteroception=policy.student.cfg.exteroception)
             )
             logs += [run_episode(env, policy, seed + 1000 * level + i) for i in range(episodes)]
-    return {k: float(v) for k, v in cell_metrics(logs).items()}
+    return {k: [float(x) for x in v] if isinstance(v, list) else float(v) for k, v in cell_metrics(logs).items()}
 
 
 def log(msg: str) -> None:

@@ -176,6 +176,7 @@ def cell_metrics(logs: list[EpisodeLog]) -> dict[str, float]:
     for lg in logs:
         u, t = M.contact_phases(np.asarray(lg.foot_force), np.asarray(lg.foot_vel))
         unexpected, total = unexpected + u, total + t
+    falls = sum(bool(lg.fell) for lg in logs)
     return {
         "E_v": e_v,
         "E_yaw": e_yaw,
@@ -185,6 +186,8 @@ def cell_metrics(logs: list[EpisodeLog]) -> dict[str, float]:
         "r_c": 100.0 * unexpected / total if total else 0.0,
         "pitch_range": float(np.mean([M.pitch_range(lg.pitch) for lg in logs])),
         "episodes": len(logs),
+        "falls": falls,
+        "success_ci95": list(M.success_interval(len(logs) - falls, len(logs))),
     }
 
 
@@ -371,18 +374,37 @@ def _parse_levels(text: str) -> list[int]:
     return levels
 
 
+def _stopped_by(by_level: dict) -> str:
+    """What ends a type's l_ter count: the first failing level and why."""
+    per_level = {int(lv): (m["success"], m["E_v"]) for lv, m in by_level.items()}
+    stop = M.terrain_level_stop(per_level)
+    if stop is None:
+        return "-"
+    m = by_level[str(stop)]
+    why = []
+    if not m["success"] > M.TRAVERSE_SUCCESS:
+        why.append(f"{m['falls']} of {m['episodes']} fell")
+    if not m["E_v"] <= M.TRAVERSE_E_V:
+        why.append(f"E_v {m['E_v']:.3f}")
+    return f"level {stop}: " + ", ".join(why)
+
+
 def _markdown(results: dict) -> str:
     lines = [f"# {results['policy']}: tawbc-eval", "", f"seed {results['seed']}, {results['episodes']} episodes per cell", ""]
-    lines += ["| terrain | level | E_v (m/s) | E_yaw (rad/s) | E_eep (m) | E_eeo (rad) | success | r_c (%) | pitch range (rad) |"]
-    lines += ["| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    lines += ["| terrain | level | E_v (m/s) | E_yaw (rad/s) | E_eep (m) | E_eeo (rad) | success | falls "
+              "| success, 95 % interval | r_c (%) | pitch range (rad) |"]  # fmt: skip
+    lines += ["| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for terrain, by_level in results["cells"].items():
         for level, m in by_level.items():
+            lo, hi = m["success_ci95"]
             lines.append(
                 f"| {terrain} | {level} | {m['E_v']:.3f} | {m['E_yaw']:.3f} | {m['E_eep']:.3f} | {m['E_eeo']:.3f} "
-                f"| {m['success']:.2f} | {m['r_c']:.2f} | {m['pitch_range']:.3f} |"
+                f"| {m['success']:.2f} | {m['falls']} of {m['episodes']} | {lo:.2f}-{hi:.2f} | {m['r_c']:.2f} "
+                f"| {m['pitch_range']:.3f} |"
             )
-    lines += ["", "| terrain | l_ter |", "| --- | --- |"]
-    lines += [f"| {t} | {v} |" for t, v in results["l_ter"].items()]
+    lines += ["", "| terrain | l_ter | stopped by |", "| --- | --- | --- |"]
+    for t, v in results["l_ter"].items():
+        lines.append(f"| {t} | {v} | {_stopped_by(results['cells'][t])} |")
     if "V_w_s" in results:
         lines += [
             "",

@@ -13,7 +13,8 @@ Definitions, as the paper states them, made precise where it is loose:
   18 degrees of horizontal) or a slip (the foot sliding faster than 0.15 m/s for three
   frames in a row once the first frame of the touchdown has passed).
 - pitch range: max - min of the base pitch over an episode (rad).
-- success: the share of episodes that end without a fall.
+- success: the share of episodes that end without a fall; ``success_interval`` gives its 95 %
+  Wilson interval (with 20 episodes, 20 of 20 leaves the rate anywhere above 84 %).
 - l_ter: the highest level such that it and every level below it have success > 95 % and
   E_v <= 0.1 m/s; -1 when level 0 already fails (the paper's range is 0..9). A run that
   starts above level 0 counts from its lowest level.
@@ -149,6 +150,18 @@ def success_rate(fell: Iterable[bool]) -> float:
     return float(1.0 - fell.mean()) if fell.size else float("nan")
 
 
+def success_interval(successes: int, episodes: int, z: float = 1.959964) -> tuple[float, float]:
+    """Wilson score interval of a success rate (95 % for the default z); (nan, nan) without episodes."""
+    if episodes <= 0:
+        return float("nan"), float("nan")
+    if not 0 <= successes <= episodes:
+        raise ValueError(f"successes {successes} is out of range; allowed: 0..{episodes}")
+    p, n = successes / episodes, episodes
+    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
+    half = z * np.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
+    return float(max(centre - half, 0.0)), float(min(centre + half, 1.0))
+
+
 def terrain_level(per_level: Mapping[int, tuple[float, float]]) -> int:
     """l_ter from {level: (success rate, E_v)}: the highest level passing with all the
     evaluated levels below it (counted from the lowest one evaluated, normally 0)."""
@@ -159,3 +172,10 @@ def terrain_level(per_level: Mapping[int, tuple[float, float]]) -> int:
             break
         best = level
     return best
+
+
+def terrain_level_stop(per_level: Mapping[int, tuple[float, float]]) -> int | None:
+    """The evaluated level that ends ``terrain_level``'s count (it fails success > 95 % or
+    E_v <= 0.1 m/s), or None when the count ends at the highest level evaluated or at a gap."""
+    stop = terrain_level(per_level) + 1
+    return stop if stop in per_level else None

@@ -9,7 +9,7 @@ import pytest
 
 from tawbc_data.dataset import features as F
 from tawbc_data.dataset import reach_tests
-from tawbc_data.evaluate import main
+from tawbc_data.evaluate import _markdown, main
 
 
 @pytest.mark.slow
@@ -93,3 +93,20 @@ def test_the_mixed_course_reaches_then_crosses_every_terrain_type(tmp_path):
     cells = [c.strip() for c in row.split("|")[1:-1]]
     assert cells[3] == "1.00" and float(cells[4]) == pytest.approx(mc["reach"]["E_eep"], rel=0.05)
     assert float(cells[6]) == pytest.approx(mc["traverse"]["E_v"], rel=0.05)
+
+
+def test_markdown_names_the_falls_and_what_stops_l_ter():
+    def cell(success, falls, e_v, episodes=20):
+        return {"E_v": e_v, "E_yaw": 0.05, "E_eep": 0.03, "E_eeo": 0.1, "success": success, "r_c": 1.0, "pitch_range": 0.2,
+                "episodes": episodes, "falls": falls, "success_ci95": [0.76, 0.99]}  # fmt: skip
+
+    results = {"policy": "loco", "seed": 1, "episodes": 20, "cells": {
+        "stairs_up": {"0": cell(1.0, 0, 0.05), "1": cell(0.95, 1, 0.06), "2": cell(1.0, 0, 0.05)},
+        "steps": {"0": cell(1.0, 0, 0.05), "1": cell(1.0, 0, 0.104)},
+        "flat": {"0": cell(1.0, 0, 0.05)},
+    }, "l_ter": {"stairs_up": 0, "steps": 0, "flat": 0}}  # fmt: skip
+    md = _markdown(results)
+    assert "| stairs_up | 1 | 0.060 | 0.050 | 0.030 | 0.100 | 0.95 | 1 of 20 | 0.76-0.99 |" in md
+    assert "| stairs_up | 0 | level 1: 1 of 20 fell |" in md
+    assert "| steps | 0 | level 1: E_v 0.104 |" in md
+    assert "| flat | 0 | - |" in md

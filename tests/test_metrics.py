@@ -79,3 +79,22 @@ def test_success_pitch_and_terrain_level():
     assert M.terrain_level({**passing, 3: (0.95, 0.05), 8: (1.0, 0.0)}) == 2  # 95 % is not > 95 %
     assert M.terrain_level({0: (1.0, 0.11)}) == -1  # E_v too high
     assert M.terrain_level({0: (1.0, 0.0), 2: (1.0, 0.0)}) == 0  # level 1 untested
+
+
+def test_success_interval_is_wilsons():
+    # textbook Wilson 95 % intervals
+    assert M.success_interval(19, 20) == pytest.approx((0.7639, 0.9911), abs=1e-4)
+    assert M.success_interval(20, 20) == pytest.approx((0.8389, 1.0), abs=1e-4)  # 20 of 20 still allows 84 %
+    assert M.success_interval(0, 10) == pytest.approx((0.0, 0.2775), abs=1e-4)
+    lo, hi = M.success_interval(0, 0)
+    assert np.isnan(lo) and np.isnan(hi)
+    with pytest.raises(ValueError, match="out of range"):
+        M.success_interval(21, 20)
+
+
+def test_terrain_level_stop_names_the_failing_level():
+    passing = dict.fromkeys(range(5), (1.0, 0.05))
+    assert M.terrain_level_stop({**passing, 3: (0.95, 0.05)}) == 3
+    assert M.terrain_level_stop({**passing, 0: (1.0, 0.12)}) == 0
+    assert M.terrain_level_stop(passing) is None  # every level evaluated passes
+    assert M.terrain_level_stop({0: (1.0, 0.0), 2: (0.5, 0.0)}) is None  # level 1 untested: a gap ends the count
