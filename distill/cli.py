@@ -14,7 +14,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from distill.networks import TERRAIN_ENCODERS, Student, StudentConfig
+from distill.networks import PRIVILEGED, TERRAIN_ENCODERS, Student, StudentConfig
 from distill.train import Run, TrainConfig, evaluate_student, fit, init_student, log
 from tawbc_data.collect import parse_levels, parse_terrain
 from tawbc_data.dataset import DatasetError
@@ -33,6 +33,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", required=True, help="run directory, e.g. runs/tawbc")
     p.add_argument(
         "--terrain-encoder", default="rings", choices=TERRAIN_ENCODERS, help="rings (ours), none (a), grid (b), flat (c)"
+    )
+    p.add_argument(
+        "--privileged",
+        default="physics",
+        choices=tuple(PRIVILEGED),
+        help="what ROA's privileged encoder sees: physics (friction, payload, motor strength) or physics+velocity",
     )
     p.add_argument(
         "--labels", default="gated", choices=("gated", "wbc", "loco"), help="gated KL (ours) or one expert for all (ablation e)"
@@ -79,7 +85,7 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
-        student_cfg = StudentConfig(terrain=args.terrain_encoder)
+        student_cfg = StudentConfig(terrain=args.terrain_encoder, privileged=args.privileged)
         train_cfg = TrainConfig(
             epochs=args.epochs,
             round_epochs=args.round_epochs,
@@ -151,7 +157,7 @@ def run_distill(args, student_cfg: StudentConfig, train_cfg: TrainConfig, eval_l
         return bar, on_epoch
 
     sources = list(datasets)
-    data = DistillData.from_paths(sources, student_cfg.history, student_cfg.exteroception)
+    data = DistillData.from_paths(sources, student_cfg.history, student_cfg.exteroception, student_cfg.privileged)
     train_idx, val_idx = data.episode_split(train_cfg.val_fraction, train_cfg.seed)
     log(
         f"offline data: {len(data)} frames ({len(train_idx)} train, {len(val_idx)} validation) "
@@ -171,7 +177,7 @@ def run_distill(args, student_cfg: StudentConfig, train_cfg: TrainConfig, eval_l
             continue
         beta = args.beta * args.beta_decay ** (r - 1)
         _collect_round(args, run, r, beta, dagger)
-        data = DistillData.from_paths([*sources, dagger], student_cfg.history, student_cfg.exteroception)
+        data = DistillData.from_paths([*sources, dagger], student_cfg.history, student_cfg.exteroception, student_cfg.privileged)
         train_idx, val_idx = data.episode_split(train_cfg.val_fraction, train_cfg.seed)
         student = load_student(run.round_dir(r - 1)).train()  # warm start, normalisation kept from round 0
         bar, on_epoch = progress(r, train_cfg.round_epochs)

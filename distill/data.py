@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
+from distill.networks import PRIVILEGED
 from tawbc_data.dataset import DatasetError, Frames, load
 from tawbc_data.dataset import features as F
 
@@ -22,6 +23,8 @@ COLUMNS = (
     F.OBS_EXTERO,
     F.GATE,
     F.PHYSICS,
+    F.BASE_POSE,
+    F.BASE_VEL,
     F.TERMINATED,
     F.LABEL_MEAN["wbc"],
     F.LABEL_STD["wbc"],
@@ -35,7 +38,7 @@ class Batch:
     proprio: torch.Tensor  # (B, 70)
     extero: torch.Tensor  # (B, 200)
     history: torch.Tensor  # (B, H, 70)
-    privileged: torch.Tensor  # (B, 3)
+    privileged: torch.Tensor  # (B, 3), or (B, 6) with the base velocity
     gate: torch.Tensor  # (B,)
     wbc: tuple[torch.Tensor, torch.Tensor]
     loco: tuple[torch.Tensor, torch.Tensor]
@@ -45,11 +48,16 @@ class Batch:
 class DistillData:
     """All frames of the given datasets as tensors, indexable by frame."""
 
-    def __init__(self, frames: Frames, history: int):
+    def __init__(self, frames: Frames, history: int, privileged: str = "physics"):
         self.frames = frames
         c = frames.columns
         t = lambda name: torch.tensor(np.asarray(c[name], dtype=np.float32))  # noqa: E731  (a writable copy)
         self.proprio, self.extero, self.privileged = t(F.OBS_STATE), t(F.OBS_EXTERO), t(F.PHYSICS)
+        if privileged not in PRIVILEGED:
+            raise ValueError(f"privileged state {privileged!r} is unknown; allowed: {', '.join(PRIVILEGED)}")
+        if privileged == "physics+velocity":
+            velocity = torch.from_numpy(base_frame_velocity(c[F.BASE_POSE], c[F.BASE_VEL]))
+            self.privileged = torch.cat([self.privileged, velocity], 1)
         # h_t is gathered per batch from the frame rows (as Frames.history builds it), not stored H times
         self.history_length = history
         self.first_row = torch.from_numpy(np.repeat(frames.episode_start, frames.episode_length))
@@ -59,7 +67,9 @@ class DistillData:
         self.weight = torch.from_numpy(fall_mask(frames).astype(np.float32))
 
     @classmethod
-    def from_paths(cls, paths: list[str | Path], history: int, exteroception: str = "rings") -> DistillData:
+    def from_paths(
+        cls, paths: list[str | Path], history: int, exteroception: str = "rings", privileged: str = "physics"
+    ) -> DistillData:
         """Every frame under ``paths``; each episode's exteroception must be the student's
         (the foot rings and the base grid have the same width, so nothing else would tell)."""
         frames = load(paths, COLUMNS)
@@ -70,7 +80,7 @@ class DistillData:
                     f"{e.get('exteroception')!r}, this student reads {exteroception!r}; collect with "
                     f"tawbc-collect --exteroception {exteroception}"
                 )
-        return cls(frames, history)
+        return cls(frames, history, privileged)
 
     def __len__(self) -> int:
         return len(self.proprio)
@@ -109,6 +119,16 @@ class DistillData:
             "extero": (self.extero[idx].mean(0), self.extero[idx].std(0)),
             "privileged": (self.privileged[idx].mean(0), self.privileged[idx].std(0)),
         }
+
+
+def base_frame_velocity(base_pose: np.ndarray, base_vel: np.ndarray) -> np.ndarray:
+    """(N, 3) float32 base linear velocity in the base frame, from the logged world-frame
+    velocity (``state.base_vel[:3]``) and the base quaternion (``state.base_pose[3:7]``, wxyz)."""
+    from tawbc_data.sim.rotations import mat_from_quat
+
+    pose, vel = np.asarray(base_pose, np.float64), np.asarray(base_vel, np.float64)[:, :3]
+    rot = np.stack([mat_from_quat(q) for q in pose[:, 3:7]]) if len(pose) else np.zeros((0, 3, 3))
+    return np.einsum("nji,nj->ni", rot, vel).astype(np.float32)  # R^T v
 
 
 def fall_mask(frames: Frames) -> np.ndarray:

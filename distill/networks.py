@@ -6,7 +6,9 @@
   four feet, z^e = [z^e_1 .. z^e_4] in R^80.
 - ROA (Deep WBC): a privileged encoder maps (friction, payload, motor strength) to z^p in
   R^20; an adaptation encoder maps the proprioceptive history h_t (H = 10) to an estimate
-  z_hat; the actor sees z^p in training and z_hat when deployed.
+  z_hat; the actor sees z^p in training and z_hat when deployed. ``StudentConfig.privileged``
+  ``physics+velocity`` adds the base velocity (base frame) to the privileged state, so that
+  z_hat must also carry an estimate of it (o^p has no base linear velocity; the experts use it).
 - Actor: an MLP from [o^p_t, z^e, latent] to the mean of a Gaussian over the 12 leg targets,
   with a state-independent log std.
 
@@ -27,7 +29,7 @@ from tawbc_data.sim.observation import PROPRIO_DIM
 from tawbc_data.sim.sensing import POINTS_PER_FOOT, RING_COUNTS
 
 TERRAIN_ENCODERS = ("rings", "none", "grid", "flat")
-PRIV_DIM = 3  # friction, payload, motor strength
+PRIVILEGED = {"physics": 3, "physics+velocity": 6}  # friction, payload, motor strength (+ base v_x, v_y, v_z)
 EXTERO_DIM = 200
 ACTION_DIM = 12
 
@@ -46,10 +48,13 @@ class StudentConfig:
     priv_hidden: tuple[int, ...] = (64, 32)
     actor_hidden: tuple[int, ...] = (512, 256, 128)
     init_std: float = 0.2  # action units
+    privileged: str = "physics"  # the privileged state ROA encodes (PRIVILEGED)
 
     def __post_init__(self):
         if self.terrain not in TERRAIN_ENCODERS:
             raise ValueError(f"terrain encoder {self.terrain!r} is unknown; allowed: {', '.join(TERRAIN_ENCODERS)}")
+        if self.privileged not in PRIVILEGED:
+            raise ValueError(f"privileged state {self.privileged!r} is unknown; allowed: {', '.join(PRIVILEGED)}")
         for name in ("history", "latent_dim", "foot_latent_dim", "conv_channels"):
             if getattr(self, name) < 1:
                 raise ValueError(f"{name} {getattr(self, name)} is out of range; allowed: >= 1")
@@ -136,10 +141,11 @@ class Student(nn.Module):
         self.cfg = cfg
         self.terrain = TerrainEncoder(cfg)
         self.adapt = mlp([cfg.history * PROPRIO_DIM, *cfg.adapt_hidden, cfg.latent_dim])
-        self.priv = mlp([PRIV_DIM, *cfg.priv_hidden, cfg.latent_dim])
+        priv_dim = PRIVILEGED[cfg.privileged]
+        self.priv = mlp([priv_dim, *cfg.priv_hidden, cfg.latent_dim])
         self.actor = mlp([PROPRIO_DIM + cfg.terrain_dim + cfg.latent_dim, *cfg.actor_hidden, ACTION_DIM])
         self.log_std = nn.Parameter(torch.full((ACTION_DIM,), float(torch.log(torch.tensor(cfg.init_std)))))
-        for name, dim in (("proprio", PROPRIO_DIM), ("extero", EXTERO_DIM), ("privileged", PRIV_DIM)):
+        for name, dim in (("proprio", PROPRIO_DIM), ("extero", EXTERO_DIM), ("privileged", priv_dim)):
             self.register_buffer(f"{name}_mean", torch.zeros(dim))
             self.register_buffer(f"{name}_std", torch.ones(dim))
 
@@ -152,7 +158,7 @@ class Student(nn.Module):
         return (x - getattr(self, f"{name}_mean")) / getattr(self, f"{name}_std")
 
     def latents(self, history: torch.Tensor, privileged: torch.Tensor | None) -> tuple[torch.Tensor, torch.Tensor | None]:
-        """(z_hat from the (B, H, 70) history, z^p from (B, 3) privileged state or None)."""
+        """(z_hat from the (B, H, 70) history, z^p from the (B, 3 or 6) privileged state or None)."""
         z_hat = self.adapt(self._norm("proprio", history).flatten(1))
         z_p = None if privileged is None else self.priv(self._norm("privileged", privileged))
         return z_hat, z_p

@@ -152,7 +152,10 @@ class Run:
         if path.exists():
             run = json.loads(path.read_text())
             same = json.loads(json.dumps({"student": student_cfg.as_json(), "training": dataclasses.asdict(train_cfg)}))
-            if {k: run.get(k) for k in same} != same:
+            stored = {k: run.get(k) for k in same}
+            if isinstance(stored["student"], dict):  # fields added since fill in their defaults
+                stored["student"] = json.loads(json.dumps(StudentConfig.from_json(stored["student"]).as_json()))
+            if stored != same:
                 raise ValueError(
                     f"{path}: the run was started with other settings; resume it with the same options or choose another --out"
                 )

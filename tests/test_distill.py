@@ -278,3 +278,30 @@ def test_dagger_levels_out_of_range_exit_with_one_clear_error(tmp_path, capsys):
     err = capsys.readouterr().err
     assert "--dagger-levels '3-12' is out of range" in err and err.count("\n") == 1
     assert not (tmp_path / "run").exists()
+
+
+def test_the_privileged_velocity_is_the_logged_velocity_in_the_base_frame(small_dataset):
+    from distill.data import base_frame_velocity
+    from tawbc_data.sim.rotations import mat_from_quat, mat_from_rpy, quat_from_mat
+
+    # a base turned 90 degrees left moving along world +x moves to its right: base -y
+    pose = np.array([[0, 0, 0.5, *quat_from_mat(mat_from_rpy(0.0, 0.0, np.pi / 2))]])
+    v = base_frame_velocity(pose, np.array([[1.0, 0.0, 0.2, 0.0, 0.0, 0.0]]))
+    assert v == pytest.approx(np.array([[0.0, -1.0, 0.2]]), abs=1e-6)
+
+    plain = DistillData.from_paths([small_dataset], 10)
+    data = DistillData.from_paths([small_dataset], 10, privileged="physics+velocity")
+    assert data.privileged.shape == (len(plain), 6)
+    assert torch.equal(data.privileged[:, :3], plain.privileged)
+    frames = load(small_dataset, [F.BASE_POSE, F.BASE_VEL])
+    row = 17
+    rot = mat_from_quat(np.asarray(frames[F.BASE_POSE][row, 3:7], np.float64))
+    assert data.privileged[row, 3:].numpy() == pytest.approx(rot.T @ frames[F.BASE_VEL][row, :3], abs=1e-4)
+
+    student = Student(StudentConfig(privileged="physics+velocity", actor_hidden=(32,), adapt_hidden=(32,)))
+    idx = torch.arange(len(data))
+    student.set_normalization(data.normalization(idx))
+    z_hat, z_p = student.latents(data.history(idx[:4]), data.privileged[:4])
+    assert z_hat.shape == z_p.shape == (4, student.cfg.latent_dim)
+    with pytest.raises(ValueError, match="privileged state 'velocity' is unknown"):
+        StudentConfig(privileged="velocity")
