@@ -95,8 +95,8 @@ def main(argv: list[str] | None = None) -> int:
             seed=args.seed,
             threads=args.threads,
         )
-        lo, _, hi = args.eval_levels.partition("-")
-        eval_levels = list(range(int(lo), int(hi or lo) + 1))
+        lo, hi = parse_levels(args.eval_levels, "--eval-levels")
+        eval_levels = list(range(lo, hi + 1))
         for name in ("dagger_rounds", "episodes_per_round", "eval_episodes"):
             if getattr(args, name) < 0:
                 raise ValueError(f"--{name.replace('_', '-')} {getattr(args, name)} is out of range; allowed: >= 0")

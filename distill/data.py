@@ -23,14 +23,13 @@ COLUMNS = (
     F.OBS_EXTERO,
     F.GATE,
     F.PHYSICS,
-    F.BASE_POSE,
-    F.BASE_VEL,
     F.TERMINATED,
     F.LABEL_MEAN["wbc"],
     F.LABEL_STD["wbc"],
     F.LABEL_MEAN["loco"],
     F.LABEL_STD["loco"],
 )
+VELOCITY_COLUMNS = (F.BASE_POSE, F.BASE_VEL)  # read only for --privileged physics+velocity
 
 
 @dataclass
@@ -72,7 +71,7 @@ class DistillData:
     ) -> DistillData:
         """Every frame under ``paths``; each episode's exteroception must be the student's
         (the foot rings and the base grid have the same width, so nothing else would tell)."""
-        frames = load(paths, COLUMNS)
+        frames = load(paths, COLUMNS + (VELOCITY_COLUMNS if privileged == "physics+velocity" else ()))
         for e in frames.episode_meta:
             if e.get("exteroception", "rings") != exteroception:
                 raise DatasetError(
@@ -124,11 +123,12 @@ class DistillData:
 def base_frame_velocity(base_pose: np.ndarray, base_vel: np.ndarray) -> np.ndarray:
     """(N, 3) float32 base linear velocity in the base frame, from the logged world-frame
     velocity (``state.base_vel[:3]``) and the base quaternion (``state.base_pose[3:7]``, wxyz)."""
-    from tawbc_data.sim.rotations import mat_from_quat
-
-    pose, vel = np.asarray(base_pose, np.float64), np.asarray(base_vel, np.float64)[:, :3]
-    rot = np.stack([mat_from_quat(q) for q in pose[:, 3:7]]) if len(pose) else np.zeros((0, 3, 3))
-    return np.einsum("nji,nj->ni", rot, vel).astype(np.float32)  # R^T v
+    q = np.asarray(base_pose, np.float64)[:, 3:7]
+    q = q / np.linalg.norm(q, axis=1, keepdims=True)
+    w, u = q[:, :1], -q[:, 1:]  # the inverse rotation: R^T v
+    v = np.asarray(base_vel, np.float64)[:, :3]
+    t = 2.0 * np.cross(u, v)
+    return (v + w * t + np.cross(u, t)).astype(np.float32)
 
 
 def fall_mask(frames: Frames) -> np.ndarray:

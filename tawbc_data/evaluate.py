@@ -33,7 +33,7 @@ import mujoco
 import numpy as np
 
 from tawbc_data import metrics as M
-from tawbc_data.collect import episode_meta, observed_state, task_name
+from tawbc_data.collect import episode_meta, observed_state, parse_levels, task_name
 from tawbc_data.dataset import features as F
 from tawbc_data.dataset import reach_tests
 from tawbc_data.dataset.episode import WRITER_COLUMNS, EpisodeBuffer
@@ -364,14 +364,8 @@ def mixed_course(policy_name: str, episodes: int, seed: int, level: int, writer=
 
 
 def _parse_levels(text: str) -> list[int]:
-    try:
-        lo, _, hi = text.partition("-")
-        levels = list(range(int(lo), int(hi or lo) + 1))
-    except ValueError:
-        raise ValueError(f"--levels {text!r} is invalid; allowed: A or A-B with 0 <= A <= B <= {NUM_LEVELS - 1}") from None
-    if not levels or levels[0] < 0 or levels[-1] >= NUM_LEVELS:
-        raise ValueError(f"--levels {text!r} is out of range; allowed: A or A-B with 0 <= A <= B <= {NUM_LEVELS - 1}")
-    return levels
+    lo, hi = parse_levels(text)
+    return list(range(lo, hi + 1))
 
 
 def _stopped_by(by_level: dict) -> str:

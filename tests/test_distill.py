@@ -273,10 +273,11 @@ def test_bad_training_options_exit_with_one_clear_error(option, message, tmp_pat
     assert not (tmp_path / "run").exists()
 
 
-def test_dagger_levels_out_of_range_exit_with_one_clear_error(tmp_path, capsys):
-    assert distill_main(["--dataset", str(tmp_path), "--out", str(tmp_path / "run"), "--dagger-levels", "3-12"]) == 2
+@pytest.mark.parametrize("flag", ["--dagger-levels", "--eval-levels"])
+def test_levels_out_of_range_exit_with_one_clear_error(flag, tmp_path, capsys):
+    assert distill_main(["--dataset", str(tmp_path), "--out", str(tmp_path / "run"), flag, "3-12"]) == 2
     err = capsys.readouterr().err
-    assert "--dagger-levels '3-12' is out of range" in err and err.count("\n") == 1
+    assert f"{flag} '3-12' is out of range" in err and err.count("\n") == 1
     assert not (tmp_path / "run").exists()
 
 
