@@ -36,6 +36,7 @@ test-fast: $(STAMP)
 
 bench: $(STAMP)
 	$(PY) benchmarks/env_step.py
+	$(PY) benchmarks/contact_model.py
 	$(PY) benchmarks/height_query.py
 	$(PY) benchmarks/experts.py
 	$(PY) benchmarks/dataset_io.py

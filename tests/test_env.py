@@ -4,6 +4,7 @@ domain randomisation, termination, rewards and bad input."""
 from __future__ import annotations
 
 import gymnasium as gym
+import mujoco
 import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
@@ -237,3 +238,30 @@ def test_smoke_every_terrain_and_goal_mode(terrain, goal_sampling):
         if terminated or truncated:
             break
     assert obs["extero"].shape == ((200,) if exteroception == "grid" else (4, 50))
+
+
+@pytest.mark.parametrize(
+    ("cone", "impratio", "stiff"), [(mujoco.mjtCone.mjCONE_ELLIPTIC, 100.0, True), (mujoco.mjtCone.mjCONE_PYRAMIDAL, 1.0, False)]
+)
+def test_loaded_feet_hold_below_the_friction_limit(cone, impratio, stiff):
+    """A horizontal push of 0.1 m g on the standing robot at foot friction 0.4 (a quarter of
+    the limit) leaves the feet where they stand with the model's contact options; MuJoCo's
+    default soft friction, the second case, lets them creep several mm in a second."""
+    env = B2Z1Env(EnvConfig(terrain="flat", level=0, domain_randomization=False))
+    m, d = env.model, env.data
+    if not stiff:
+        m.opt.cone, m.opt.impratio = cone, impratio
+    assert (m.opt.cone, m.opt.impratio) == (cone, impratio)
+    env.reset(seed=0, options={"spawn": (0.0, 0.0, 0.0), "base_command": (0.0, 0.0)})
+    m.geom_friction[env._foot_geoms, 0] = 0.4
+    for _ in range(25):
+        env.step(np.zeros(12))
+    feet = d.site_xpos[env._foot_sites].copy()
+    d.xfrc_applied[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "trunk"), 0] = 0.1 * m.body_mass.sum() * 9.81
+    for _ in range(50):
+        env.step(np.zeros(12))
+    slide = np.hypot(*(d.site_xpos[env._foot_sites] - feet)[:, :2].T)
+    if stiff:
+        assert slide.max() < 0.002, slide
+    else:
+        assert slide.max() > 0.004, slide

@@ -6,7 +6,7 @@
 # estimates the rate the paper's criterion names more closely. docs/RESULTS.md, the thirteenth
 # session's section. Also BL+IK on the stairs and pi_s on quasi-level ground (40 episodes per flat
 # level, the default 10 EE targets each), and, with STUDENT=RUN_DIR, that student on the same cells
-# as pi_l. From the repository root; the experts take about 15 minutes on the 2 cores (pi_l 7,
+# as pi_l (EXPERTS=0 skips the experts). From the repository root; the experts take about 15 minutes on the 2 cores (pi_l 7,
 # BL+IK 3, pi_s 6), a student about 11 more.
 set -euo pipefail
 B=${B:-.venv/bin}
@@ -14,12 +14,14 @@ E=${E:-runs/experts40}
 mkdir -p "$E"
 common="--levels 0-9 --episodes 40 --targets-per-episode 4 --seed 1600000"
 one() { OMP_NUM_THREADS=1 $B/tawbc-eval --policy "$1" --terrain "$2" $common --out "$E/$1_$2" > "$E/$1_$2.log" 2>&1; }
-one loco stairs_up & one loco stairs_down; wait
-one loco slope_down & one loco slope_up; wait
-one loco steps & one loco flat; wait
-one blind-loco stairs_up & one blind-loco stairs_down; wait
-OMP_NUM_THREADS=1 $B/tawbc-eval --policy wbc --terrain flat --levels 0-9 --episodes 40 --seed 1600000 --out "$E/wbc_flat10" \
-  > "$E/wbc_flat10.log" 2>&1
+if [[ "${EXPERTS:-1}" != 0 ]]; then
+  one loco stairs_up & one loco stairs_down; wait
+  one loco slope_down & one loco slope_up; wait
+  one loco steps & one loco flat; wait
+  one blind-loco stairs_up & one blind-loco stairs_down; wait
+  OMP_NUM_THREADS=1 $B/tawbc-eval --policy wbc --terrain flat --levels 0-9 --episodes 40 --seed 1600000 --out "$E/wbc_flat10" \
+    > "$E/wbc_flat10.log" 2>&1
+fi
 if [[ -n "${STUDENT:-}" ]]; then
   name=$(basename "$(dirname "$(dirname "$STUDENT")")")  # runs/X/students/ta-wbc -> X
   s() { OMP_NUM_THREADS=1 $B/tawbc-eval --policy "$STUDENT" --terrain "$1" $common --out "$E/${name}_$1" > "$E/${name}_$1.log" 2>&1; }

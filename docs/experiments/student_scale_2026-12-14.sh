@@ -7,20 +7,22 @@
 # (seed 700,000, 2 episodes per type and level, 5 mixed-course episodes).
 # From the repository root; E (default runs/student_scale) is the output folder, and rerunning
 # resumes it (an existing dataset, e.g. one copied from another run, is reused as far as it
-# goes). Run it alone: two torch trainings sharing the 2 cores each ran some 30 x slower.
+# goes). DISTILL_ARGS adds tawbc-distill options (e.g. "--privileged physics+velocity"). Run it alone:
+# two torch trainings sharing the 2 cores each ran some 30 x slower.
 set -euo pipefail
 B=${B:-.venv/bin}
 E=${E:-runs/student_scale}
 WBC=${WBC:-72}
 LOCO=${LOCO:-144}
 ROUND=${ROUND:-36}
+DISTILL_ARGS=${DISTILL_ARGS:-}
 $B/tawbc-collect --expert wbc --terrain flat --levels 0-9 --episodes $WBC --episode-seconds 20 --seed 41 --workers 2 \
   --resume --out $E/rollouts/wbc
 $B/tawbc-collect --expert loco --terrain mix --levels 0-9 --episodes $LOCO --episode-seconds 20 --seed 42 --workers 2 \
   --resume --out $E/rollouts/loco
 $B/tawbc-distill --dataset $E/rollouts/wbc --dataset $E/rollouts/loco --out $E/students/ta-wbc --seed 0 --resume \
   --epochs 30 --round-epochs 10 --dagger-rounds 3 --episodes-per-round $ROUND --episode-seconds 20 --workers 2 \
-  --eval-episodes 1 --eval-levels 0-2 --eval-seconds 9
+  --eval-episodes 1 --eval-levels 0-2 --eval-seconds 9 $DISTILL_ARGS
 $B/tawbc-eval --policy $E/students/ta-wbc --terrain mix --levels 0-9 --episodes 2 --seed 700000 \
   --targets-per-episode 4 --log --out $E/eval/complex
 $B/tawbc-eval --policy $E/students/ta-wbc --episodes 0 --mixed-course 5 --mixed-level 4 --seed 700000 --log \

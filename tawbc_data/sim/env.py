@@ -170,6 +170,21 @@ def _apply_controls(
     return True
 
 
+_BAD_STATE_WARNINGS = (mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL, mujoco.mjtWarning.mjWARN_BADQACC)
+
+
+def _clear_bad_state_warnings(d: mujoco.MjData) -> None:
+    for w in _BAD_STATE_WARNINGS:
+        d.warning[w].number = 0
+
+
+def _bad_state_found(d: mujoco.MjData) -> bool:
+    """Whether MuJoCo found a NaN or huge state (and reset the data: its autoreset) since the
+    counts were cleared; a reset clears them itself and counts 1 again, so they are cleared
+    before each control step's physics rather than compared."""
+    return any(d.warning[w].number for w in _BAD_STATE_WARNINGS)
+
+
 @numba.njit(cache=True)
 def _state_ok(qpos, qvel, limit):
     """Finite positions and velocities, no speed beyond ``limit``."""
@@ -362,8 +377,9 @@ class B2Z1Env(gym.Env):
             extra_err,
         ):
             raise ValueError("action contains NaN or inf")
+        _clear_bad_state_warnings(d)
         self._physics()
-        unstable = not _state_ok(v.qpos, v.qvel, BLOWUP_VELOCITY)
+        unstable = _bad_state_found(d) or not _state_ok(v.qpos, v.qvel, BLOWUP_VELOCITY)
         if unstable:  # keep the caller's arrays finite: back to the end of the last good step
             v.qpos[:], v.qvel[:], d.time = self._good_state
             d.qacc_warmstart[:] = 0.0

@@ -9,6 +9,14 @@ filtered by contype / conaffinity bits so that contacts stay few:
 
 Position servos drive all 18 joints and the gripper; MuJoCo evaluates the PD law
 every physics step (500 Hz), and the env holds the targets for a 50 Hz control step.
+
+Contacts use elliptic friction cones with a high ratio of frictional to normal impedance
+(``FRICTION_CONE``, ``IMPRATIO``), as MuJoCo Menagerie's quadrupeds do. MuJoCo's default
+(pyramidal cones, impratio 1) makes friction soft: a loaded foot creeps well below its
+friction limit (a 0.1 m g push on the standing robot at friction 0.4 slid the feet 5-10 mm
+in a second, against about 1 mm here), and the experts' slips and falls on slopes and stairs
+came largely from that creep (docs/RESULTS.md, fourteenth session). The friction limit itself
+is unchanged: a foot pushed past it still slides.
 """
 
 from __future__ import annotations
@@ -28,6 +36,8 @@ SUBSTEPS = round(CONTROL_DT / PHYSICS_DT)
 # contype / conaffinity bits
 _TERRAIN, _BODY, _DISTAL = 1, 2, 4
 FOOT_FRICTION = 0.8  # nominal; domain randomisation overrides it per episode
+FRICTION_CONE = "elliptic"
+IMPRATIO = 100  # frictional / normal constraint impedance: friction as stiff as the contact itself
 
 
 def _f(values) -> str:
@@ -132,9 +142,10 @@ def build_mjcf(course: Course) -> str:
     trunk_box = _f(R.TRUNK_HALF)
     return f"""<mujoco model="b2z1">
   <compiler angle="radian" autolimits="true"/>
-  <option timestep="{PHYSICS_DT}" integrator="implicitfast">
-    <!-- the env detects NaN / blow-up itself, ends the episode and restores a finite state -->
-    <flag autoreset="disable"/>
+  <option timestep="{PHYSICS_DT}" integrator="implicitfast" cone="{FRICTION_CONE}" impratio="{IMPRATIO}">
+    <!-- MuJoCo's autoreset stays on: a NaN state reaching collision detection with elliptic cones
+         crashed MuJoCo 4.0.1; the env counts the resets (sim.env), ends the episode and restores
+         its last good state -->
   </option>
   <default>
     <default class="terrain">
