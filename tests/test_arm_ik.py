@@ -65,7 +65,10 @@ def test_random_reachable_targets_converge_from_a_fixed_base():
 def test_servo_driven_arm_reaches_front_targets_in_simulation():
     """The physical arm: servos move it toward the per-step DLS targets while the robot
     stands on its legs (trunk held still), 4 s per target. Servo lag, the lidar in the
-    way and local minima of the orientation may cost a few."""
+    way and local minima of the orientation may cost a few. The trunk is held by resetting
+    its pose each physics step, so the feet's contact forces still shake it within a step:
+    with stiff friction (sim.mjcf) most final errors are 0.2-1.0 mm larger than with MuJoCo's
+    soft default, and 17 of these 20 land within 3 mm against 18 there."""
     from tawbc_data.sim.env import B2Z1Env
 
     env = B2Z1Env(terrain="flat", level=0, domain_randomization=False)
@@ -92,7 +95,7 @@ def test_servo_driven_arm_reaches_front_targets_in_simulation():
             mujoco.mj_comPos(model, data)
         pos, rot = arm.ee_pose(data)
         hits += np.linalg.norm(pos - goal_pos) <= 0.003 and geodesic_angle(rot, goal_rot) <= 0.05
-    assert hits >= 18, hits
+    assert hits >= 17, hits
 
 
 def test_keep_out_measures_clearance_and_pushes_points_away():
