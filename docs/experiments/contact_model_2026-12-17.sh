@@ -25,6 +25,6 @@ done
 mixed loco loco & mixed wbc wbc; wait
 if [[ "${STUDENT:-0}" == 1 ]]; then
   E=$E/student10 WBC=240 LOCO=480 ROUND=36 docs/experiments/student_scale_2026-12-14.sh
-  E=$E/experts40 STUDENT=$E/student10/students/ta-wbc EXPERTS=0 docs/experiments/experts40_2026-12-15.sh
+  STUDENT=$E/student10/students/ta-wbc E=$E/experts40 EXPERTS=0 docs/experiments/experts40_2026-12-15.sh  # STUDENT first: a prefix assignment sees the ones before it
   mixed "$E/student10/students/ta-wbc" ta-wbc
 fi
