@@ -13,7 +13,7 @@ set -euo pipefail
 B=${B:-.venv/bin}
 E=${E:-runs/contact}
 SEEDS=${SEEDS:-1600000 1700000 700000 600000 1300000}
-[[ "${EXPERTS:-1}" == 0 ]] || E=$E/experts40 docs/experiments/experts40_2026-12-15.sh
+[[ "${EXPERTS:-1}" == 0 ]] || STUDENT= E=$E/experts40 docs/experiments/experts40_2026-12-15.sh  # its STUDENT is a run dir
 mixed() {
   OMP_NUM_THREADS=1 $B/tawbc-eval --policy "$1" --episodes 0 --mixed-course 20 --mixed-level 4 --seed 1500000 \
     --out "$E/mixed20/$2" > "$E/mixed20/$2.log" 2>&1
