@@ -10,6 +10,7 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import tawbc_data  # noqa: F401  (registers the env)
+from tawbc_data.sim import mjcf
 from tawbc_data.sim import robot as R
 from tawbc_data.sim.commands import GOAL_MODES, BaseCommand
 from tawbc_data.sim.env import FRICTION_RANGE, MOTOR_STRENGTH_RANGE, PAYLOAD_RANGE, B2Z1Env, EnvConfig
@@ -240,18 +241,18 @@ def test_smoke_every_terrain_and_goal_mode(terrain, goal_sampling):
     assert obs["extero"].shape == ((200,) if exteroception == "grid" else (4, 50))
 
 
-@pytest.mark.parametrize(
-    ("cone", "impratio", "stiff"), [(mujoco.mjtCone.mjCONE_ELLIPTIC, 100.0, True), (mujoco.mjtCone.mjCONE_PYRAMIDAL, 1.0, False)]
-)
-def test_loaded_feet_hold_below_the_friction_limit(cone, impratio, stiff):
+@pytest.mark.parametrize("stiff", [True, False])
+def test_loaded_feet_hold_below_the_friction_limit(stiff):
     """A horizontal push of 0.1 m g on the standing robot at foot friction 0.4 (a quarter of
     the limit) leaves the feet where they stand with the model's contact options; MuJoCo's
-    default soft friction, the second case, lets them creep several mm in a second."""
+    default soft friction (pyramidal cones, impratio 1), the second case, lets them creep
+    several mm in a second."""
     env = B2Z1Env(EnvConfig(terrain="flat", level=0, domain_randomization=False))
     m, d = env.model, env.data
+    assert m.opt.cone == getattr(mujoco.mjtCone, f"mjCONE_{mjcf.FRICTION_CONE.upper()}")
+    assert m.opt.impratio == mjcf.IMPRATIO
     if not stiff:
-        m.opt.cone, m.opt.impratio = cone, impratio
-    assert (m.opt.cone, m.opt.impratio) == (cone, impratio)
+        m.opt.cone, m.opt.impratio = mujoco.mjtCone.mjCONE_PYRAMIDAL, 1.0
     env.reset(seed=0, options={"spawn": (0.0, 0.0, 0.0), "base_command": (0.0, 0.0)})
     m.geom_friction[env._foot_geoms, 0] = 0.4
     for _ in range(25):

@@ -67,7 +67,7 @@ EDGE_ORDER = np.argsort(np.hypot(EDGE_SHIFTS[:, 0], 2 * EDGE_SHIFTS[:, 1]), kind
 
 @dataclass(frozen=True)
 class TrotParams:
-    swing_clearance: float = 0.14  # m above the highest terrain on the swing path (0.08 fell twice as often on the stairs)
+    swing_clearance: float = 0.14  # m above the highest terrain on the swing path (0.08: twice the stairs falls on tuning seeds)
     raibert_gain: float = 0.2  # s: foothold shift per m/s of velocity error
     max_push: float = 0.08  # m: the desired base leads the actual by at most this
     lead_time: float = 0.04  # s: how far ahead of the actual base the desired one is placed
