@@ -20,7 +20,7 @@ VARIANTS=${VARIANTS:-'{}
 mkdir -p "$E"
 run() {
   local tag
-  tag=$(echo "$1" | tr -dc 'a-z0-9._' | cut -c1-60)
+  tag=$(echo "$1" | tr -dc 'a-z0-9._-' | cut -c1-60)  # keep the sign: 1 and -1 are two logs
   OMP_NUM_THREADS=1 $B/python docs/experiments/trot_failures_2026-12-14.py "$1" --cells "$CELLS" \
     --episodes "$EPISODES" --seed "$2" > "$E/${tag:-defaults}_$2.log" 2>&1
 }
