@@ -24,7 +24,6 @@ from tawbc_data.sim.env import B2Z1Env, EnvConfig
 from tawbc_data.sim.gait import DUTY_FACTOR, FOOT_PHASE_OFFSETS, phase_from_signal
 from tawbc_data.sim.observation import PROPRIO_SLICES
 from tawbc_data.sim.robot import FOOT_RADIUS
-from tawbc_data.sim.terrain import course_height_kernel
 
 SWING_BINS = ((0.0, 0.35), (0.35, 0.65), (0.65, 0.85), (0.85, 1.01))
 
@@ -37,11 +36,6 @@ def main() -> None:
     args = ap.parse_args()
     kind, level = args.cell.split(":")
     env = B2Z1Env(EnvConfig(terrain=kind, level=int(level)))
-
-    def height(xy: np.ndarray) -> float:
-        out = np.empty(1)
-        course_height_kernel(np.array([xy[0]]), np.array([xy[1]]), out, *env.course.kernel_args)
-        return float(out[0])
 
     stance_err, stance_along, swing_rows = [], [], []
     for e in range(args.episodes):
@@ -65,7 +59,7 @@ def main() -> None:
                     stance_along.append(d @ np.array([np.cos(env.yaw), np.sin(env.yaw)]))
                 elif phase is not None:
                     progress = ((phase + FOOT_PHASE_OFFSETS[k]) % 1.0 - DUTY_FACTOR) / (1 - DUTY_FACTOR)
-                    swing_rows.append((progress, height(foot[:2]) - (liftoff[k, 2] - FOOT_RADIUS)))
+                    swing_rows.append((progress, env.course.height(foot[0], foot[1]) - (liftoff[k, 2] - FOOT_RADIUS)))
     err = np.array(stance_err)
     print(f"{args.cell}, {args.episodes} episodes from seed {args.seed}")
     print(f"  touchdowns in stance {err.size}: distance from the planned foothold median {np.median(err):.3f} m, "

@@ -6,7 +6,7 @@
 # episodes, seed 1,500,000), as the ten-times student was measured.
 # FROM (optional) is a ten-times run whose datasets are copied first: the collection seeds are the
 # same, so tawbc-collect --resume only adds the missing episodes. From the repository root, alone on
-# the 2 cores: collection about 5 minutes (10 with no FROM), training about 55, evaluation about 15.
+# the 2 cores: collection about 5 minutes (10 with no FROM), training about 45 (measured), evaluation about 15.
 set -euo pipefail
 B=${B:-.venv/bin}
 E=${E:-runs/student20}
