@@ -7,7 +7,7 @@
 # steps, levels 2-9, the earlier student driving (beta 0.5 x 0.5^(r-1)). Then the final round on
 # issue 5's cells (40 episodes per cell, seed 1,600,000; the experts40 script's protocol), pi_s's
 # quasi-level protocol and the standing workspace. From the repository root; alone on the 2 cores about
-# 25 minutes of training and collection (a sim process beside the training made it some 15 x slower)
+# 25 minutes of training and collection (with sim processes beside it, training ran at 0.9-1.6k samples/s against 29k alone)
 # and 25 of evaluation.
 # Usage: FROM=runs/c14/student10 E=runs/d19 docs/experiments/dagger_hard_more_2026-12-17.sh
 set -euo pipefail
