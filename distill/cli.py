@@ -15,7 +15,7 @@ import sys
 from pathlib import Path
 
 from distill.networks import PRIVILEGED, TERRAIN_ENCODERS, Student, StudentConfig
-from distill.train import Run, TrainConfig, evaluate_student, fit, init_student, log
+from distill.train import ACTOR_LATENTS, Run, TrainConfig, evaluate_student, fit, init_student, log
 from tawbc_data.collect import parse_levels, parse_terrain
 from tawbc_data.dataset import DatasetError
 from tawbc_data.dataset.meta import atomic_write_json
@@ -42,6 +42,12 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument(
         "--labels", default="gated", choices=("gated", "wbc", "loco"), help="gated KL (ours) or one expert for all (ablation e)"
+    )
+    p.add_argument(
+        "--actor-latent",
+        default="privileged",
+        choices=ACTOR_LATENTS,
+        help="latent the actor is trained on: privileged (z^p, ROA as in Deep WBC) or deployed (z_hat from the history)",
     )
     p.add_argument("--epochs", type=int, default=TrainConfig.epochs, help="offline epochs")
     p.add_argument("--round-epochs", type=int, default=TrainConfig.round_epochs, help="epochs per DAgger round")
@@ -92,6 +98,7 @@ def main(argv: list[str] | None = None) -> int:
             batch_size=args.batch_size,
             lr=args.lr,
             labels=args.labels,
+            actor_latent=args.actor_latent,
             seed=args.seed,
             threads=args.threads,
         )

@@ -31,6 +31,13 @@ from distill.networks import Student, StudentConfig
 from distill.policy import MODEL_FILE, RUN_FILE, StudentPolicy, save_student
 from tawbc_data.dataset.meta import atomic_write_json
 
+# What the actor sees in training. "privileged": z^p, as ROA trains its actor (Deep WBC); the
+# history reaches the actor only through the estimate of z^p, so only what the privileged state
+# holds. "deployed": z_hat, the estimate it is deployed with, the KL's gradient flowing into the
+# adaptation encoder, so the history can also carry what the experts' labels depend on and o^p
+# lacks (the base velocity, the gait's recent past). The ROA terms are the same in both.
+ACTOR_LATENTS = ("privileged", "deployed")
+
 
 @dataclass(frozen=True)
 class TrainConfig:
@@ -42,10 +49,13 @@ class TrainConfig:
     roa_reg: float = 0.1  # lambda of the z^p regularisation
     val_fraction: float = 0.1
     labels: str = "gated"  # or "wbc" / "loco": one expert labels everything (ablation e)
+    actor_latent: str = "privileged"  # the latent the actor is trained on (ACTOR_LATENTS)
     seed: int = 0
     threads: int = 2
 
     def __post_init__(self):
+        if self.actor_latent not in ACTOR_LATENTS:
+            raise ValueError(f"actor_latent {self.actor_latent!r} is unknown; allowed: {', '.join(ACTOR_LATENTS)}")
         if self.labels not in LABEL_MODES:
             raise ValueError(f"labels {self.labels!r} is unknown; allowed: {', '.join(LABEL_MODES)}")
         for name in ("epochs", "batch_size", "threads"):
@@ -90,7 +100,7 @@ def fit(
         for i in range(steps_per_epoch):
             b = data.batch(perm[i * cfg.batch_size : (i + 1) * cfg.batch_size])
             z_hat, z_p = student.latents(b.history, b.privileged)
-            mean = student.actor_mean(b.proprio, b.extero, z_p)
+            mean = student.actor_mean(b.proprio, b.extero, z_hat if cfg.actor_latent == "deployed" else z_p)
             std = student.log_std.exp().expand_as(mean)
             kl = distill_loss(mean, std, b.gate, b.wbc, b.loco, cfg.labels, b.weight)
             adapt, reg = roa_loss(z_hat, z_p, cfg.roa_reg)
@@ -155,6 +165,8 @@ class Run:
             stored = {k: run.get(k) for k in same}
             if isinstance(stored["student"], dict):  # fields added since fill in their defaults
                 stored["student"] = json.loads(json.dumps(StudentConfig.from_json(stored["student"]).as_json()))
+            if isinstance(stored["training"], dict):
+                stored["training"] = {**json.loads(json.dumps(dataclasses.asdict(TrainConfig()))), **stored["training"]}
             if stored != same:
                 raise ValueError(
                     f"{path}: the run was started with other settings; resume it with the same options or choose another --out"

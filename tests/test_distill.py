@@ -306,3 +306,26 @@ def test_the_privileged_velocity_is_the_logged_velocity_in_the_base_frame(small_
     assert z_hat.shape == z_p.shape == (4, student.cfg.latent_dim)
     with pytest.raises(ValueError, match="privileged state 'velocity' is unknown"):
         StudentConfig(privileged="velocity")
+
+
+def test_only_the_deployed_latent_lets_the_actor_learn_from_the_history(small_dataset):
+    # One o^p channel made white noise and labels that are its value three frames back: nothing
+    # the actor sees at t predicts them, the history holds them. Trained on z^p (physics) the
+    # actor cannot follow them; trained on z_hat it can.
+    data = DistillData.from_paths([small_dataset], 10)
+    idx = torch.arange(len(data))
+    data.proprio[:, 0] = torch.randn(len(data), generator=torch.Generator().manual_seed(0))
+    past = data.proprio[torch.maximum(idx - 3, data.first_row), :1].expand(-1, 12)
+    label = 0.2 * past  # in units of the student's initial std, so the KL is the mean error's
+    data.wbc = data.loco = (label, torch.full_like(label, StudentConfig().init_std))
+    data.weight = torch.ones(len(data))
+    kl = {}
+    for mode in ("privileged", "deployed"):
+        student = init_student(StudentConfig(actor_hidden=(64, 64), adapt_hidden=(64,)), 0)
+        student.set_normalization(data.normalization(idx))
+        cfg = TrainConfig(batch_size=128, lr=3e-3, actor_latent=mode)
+        fit(student, data, idx, idx, cfg, epochs=30, lr=3e-3)
+        kl[mode] = validate(student, data, idx, "gated")["val_kl"]
+    assert kl["deployed"] < 0.5 * kl["privileged"], kl
+    with pytest.raises(ValueError, match="actor_latent 'both' is unknown"):
+        TrainConfig(actor_latent="both")
