@@ -7,6 +7,7 @@ noise. Episodes, not frames, are split into training and validation.
 
 from __future__ import annotations
 
+import hashlib
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -102,13 +103,19 @@ class DistillData:
         return self.proprio[torch.maximum(rows, self.first_row[idx][:, None])]
 
     def episode_split(self, val_fraction: float, seed: int) -> tuple[torch.Tensor, torch.Tensor]:
-        """(train frame indices, validation frame indices), whole episodes on each side."""
+        """(train frame indices, validation frame indices), whole episodes on each side.
+
+        An episode's side is drawn from its name (dataset folder, episode index) and ``seed``
+        alone, so it keeps its side when episodes are appended: a DAgger round's validation
+        episodes are never trained on in a later round. (Until 2026-12-17 the split was a
+        permutation of the episode count, and each round moved most validation episodes.)"""
         n_eps = len(self.frames.episode_length)
-        order = np.random.default_rng(seed).permutation(n_eps)
-        n_val = round(val_fraction * n_eps) if n_eps > 1 else 0
-        n_val = min(max(n_val, 1 if n_eps > 1 and val_fraction > 0 else 0), n_eps - 1)
-        val_eps = np.zeros(n_eps, bool)
-        val_eps[order[:n_val]] = True
+        draw = np.array([episode_draw(e, seed) for e in self.frames.episode_meta])
+        val_eps = draw < val_fraction
+        if n_eps > 1 and val_fraction > 0 and not val_eps.any():  # tiny data: still one episode to validate on
+            val_eps[np.argmin(draw)] = True
+        if n_eps and val_eps.all():
+            val_eps[np.argmax(draw)] = False
         per_frame = val_eps[self.frames.frame_episode()]
         return torch.from_numpy(np.flatnonzero(~per_frame)), torch.from_numpy(np.flatnonzero(per_frame))
 
@@ -129,6 +136,12 @@ def base_frame_velocity(base_pose: np.ndarray, base_vel: np.ndarray) -> np.ndarr
     v = np.asarray(base_vel, np.float64)[:, :3]
     t = 2.0 * np.cross(u, v)
     return (v + w * t + np.cross(u, t)).astype(np.float32)
+
+
+def episode_draw(meta: dict, seed: int) -> float:
+    """A uniform number in [0, 1) fixed by the episode's dataset folder name, its index and ``seed``."""
+    key = f"{seed}/{Path(meta['dataset']).name}/{meta['episode_index']}".encode()
+    return int.from_bytes(hashlib.blake2b(key, digest_size=8).digest(), "little") / 2**64
 
 
 def fall_mask(frames: Frames) -> np.ndarray:

@@ -11,7 +11,7 @@ from conftest import SMALL_RUN
 
 from distill.cli import export_onnx
 from distill.cli import main as distill_main
-from distill.data import DistillData, fall_mask
+from distill.data import DistillData, episode_draw, fall_mask
 from distill.loss import distill_loss, gaussian_kl
 from distill.networks import RingEncoder, Student, StudentConfig, TerrainEncoder
 from distill.policy import RunDirError, StudentPolicy, load_student, save_student
@@ -196,6 +196,11 @@ def test_offline_then_dagger_run_resumes_and_is_a_policy_everywhere(small_datase
     assert [r["round"] for r in run["rounds"]] == [0, 1]
     first = (out / "rounds" / "round_000" / "model.safetensors").read_bytes()
     assert distill_main([*common, "--dagger-rounds", "2"]) == 1  # exists: needs --resume
+    assert distill_main([*common, "--dagger-rounds", "2", "--resume", "--actor-latent", "deployed"]) == 1  # other settings
+    # a run made before a training option existed resumes with the option's default
+    old = json.loads((out / "run.json").read_text())
+    del old["training"]["actor_latent"]
+    (out / "run.json").write_text(json.dumps(old))
     # round 2 on one terrain type and level (DAgger where the student falls)
     assert distill_main([*common, "--dagger-rounds", "2", "--resume", "--dagger-terrain", "steps", "--dagger-levels", "3"]) == 0
     run = json.loads((out / "run.json").read_text())
@@ -219,6 +224,39 @@ def test_offline_then_dagger_run_resumes_and_is_a_policy_everywhere(small_datase
     assert json.loads((tmp_path / "eval" / "metrics.json").read_text())["cells"]["flat"]["0"]["episodes"] == 1
     assert collect_main(["--policy", str(out), "--episodes", "1", "--episode-seconds", "1", "--out", str(tmp_path / "c")]) == 0
     assert load(tmp_path / "c").episode_meta[0]["driver"] == "run"
+
+
+def test_an_episode_keeps_its_side_of_the_split_when_episodes_are_added(small_dataset, tmp_path):
+    import shutil
+
+    more = tmp_path / "dagger"  # the same three episodes under another name: new episodes to the split
+    shutil.copytree(small_dataset, more)
+
+    def val_episodes(paths, fraction, seed):
+        data = DistillData.from_paths(paths, 10)
+        _, val = data.episode_split(fraction, seed)
+        return {
+            (m["dataset"], m["episode_index"])
+            for m in np.array(data.frames.episode_meta)[np.unique(data.frames.frame_episode()[val])]
+        }
+
+    checked = 0
+    for seed in range(20):
+        alone = val_episodes([small_dataset], 0.5, seed)
+        assert alone and len(alone) < 3  # one episode at least on each side, however the draws fall
+        drawn = {
+            (str(small_dataset), i)
+            for i in range(3)
+            if episode_draw({"dataset": str(small_dataset), "episode_index": i}, seed) < 0.5
+        }
+        if drawn in (set(), {(str(small_dataset), i) for i in range(3)}):
+            continue  # three episodes drawn to one side: the fallback chose, a larger aggregate need not
+        both = val_episodes([small_dataset, more], 0.5, seed)
+        assert {e for e in both if e[0] == str(small_dataset)} == alone == drawn  # appending moved none
+        checked += 1
+    assert checked >= 5
+    # the split depends on the seed
+    assert len({frozenset(val_episodes([small_dataset, more], 0.5, seed)) for seed in range(6)}) > 1
 
 
 def test_batch_history_equals_the_dataset_history(small_dataset):
