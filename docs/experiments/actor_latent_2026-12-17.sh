@@ -6,7 +6,8 @@
 # rounds 1-9 (runs/d19b/ta-wbc/dagger). The two trainings run side by side with one torch thread each
 # (about 40 minutes on the 2 cores, 75 s an epoch each on 1.32 M frames); then both, and REF (a student run
 # directory to compare with, e.g. runs/d19b/ta-wbc), on tuning cells: stairs up, stairs down and the steps at
-# levels 3-7, 20 episodes each, tuning seed 953,000 (about 8 minutes).
+# levels 3-7, 20 episodes each, tuning seed 953,000 (about 8 minutes). The recorded runs were made at commit
+# 8e30379, before the validation split by episode name: on later code the split, and so the figures, differ.
 # Usage: FROM=runs/c14/student10 DAGGER=runs/d19b/ta-wbc/dagger REF=runs/d19b/ta-wbc E=runs/agg20 \
 #          docs/experiments/actor_latent_2026-12-17.sh
 set -euo pipefail
@@ -29,4 +30,4 @@ tune() {  # policy label
 }
 mkdir -p "$E/tune"
 tune "$E/privileged" privileged & tune "$E/deployed" deployed; wait
-[[ -n "${REF:-}" ]] && tune "$REF" ref
+if [[ -n "${REF:-}" ]]; then tune "$REF" ref; fi

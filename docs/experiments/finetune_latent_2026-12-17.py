@@ -4,7 +4,8 @@
 One more training pass as a DAgger round makes it (warm start, ``round_epochs`` at
 ``round_lr_scale`` of the learning rate, the same split and shuffle seed), without collecting:
 it separates what the training latent changes from what new data would. The result is a run
-directory of one round, a policy for tawbc-eval.
+directory of one round, a policy for tawbc-eval. The recorded runs were made at commit 8e30379,
+before the validation split by episode name; on later code the split differs.
 
 Usage (from the repository root; one torch thread each, so two can share the 2 cores):
   python docs/experiments/finetune_latent_2026-12-17.py --from runs/d19b/ta-wbc --actor-latent deployed \\
