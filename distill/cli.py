@@ -54,6 +54,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--batch-size", type=int, default=TrainConfig.batch_size)
     p.add_argument("--lr", type=float, default=TrainConfig.lr)
     p.add_argument(
+        "--weight-decay", type=float, default=TrainConfig.weight_decay, help="AdamW weight decay of the weight matrices"
+    )
+    p.add_argument(
+        "--keep-best-epoch",
+        action="store_true",
+        help="end the offline fit and each round's on the epoch of lowest validation KL (early stopping), not the last",
+    )
+    p.add_argument(
         "--threads",
         type=int,
         default=TrainConfig.threads,
@@ -99,6 +107,8 @@ def main(argv: list[str] | None = None) -> int:
             lr=args.lr,
             labels=args.labels,
             actor_latent=args.actor_latent,
+            weight_decay=args.weight_decay,
+            keep_best_epoch=args.keep_best_epoch,
             seed=args.seed,
             threads=args.threads,
         )

@@ -50,6 +50,8 @@ class TrainConfig:
     val_fraction: float = 0.1
     labels: str = "gated"  # or "wbc" / "loco": one expert labels everything (ablation e)
     actor_latent: str = "privileged"  # the latent the actor is trained on (ACTOR_LATENTS)
+    weight_decay: float = 0.0  # AdamW's decoupled decay of the weight matrices (biases and log-std exempt)
+    keep_best_epoch: bool = False  # end each fit on the epoch of lowest validation KL (deployed), not the last
     seed: int = 0
     threads: int = 2
 
@@ -65,6 +67,10 @@ class TrainConfig:
             raise ValueError(f"lr {self.lr} is out of range; allowed: 0 < lr <= 1")
         if not 0 <= self.val_fraction < 1:
             raise ValueError(f"val_fraction {self.val_fraction} is out of range; allowed: 0 <= f < 1")
+        if not 0 <= self.weight_decay < 1:
+            raise ValueError(f"weight_decay {self.weight_decay} is out of range; allowed: 0 <= wd < 1")
+        if self.keep_best_epoch and self.val_fraction == 0:
+            raise ValueError("keep_best_epoch needs validation episodes; allowed: val_fraction > 0")
 
 
 def init_student(cfg: StudentConfig, seed: int) -> Student:
@@ -85,13 +91,19 @@ def fit(
     lr: float,
     on_epoch: Callable[[dict], None] | None = None,
 ) -> list[dict]:
-    """Train ``student`` in place; returns one row of curves per epoch."""
+    """Train ``student`` in place; returns one row of curves per epoch. With
+    ``cfg.keep_best_epoch`` the student ends with the weights of the epoch of lowest
+    validation KL (that row has ``kept`` 1)."""
     torch.set_num_threads(cfg.threads)
     gen = torch.Generator().manual_seed(cfg.seed)
-    opt = torch.optim.Adam(student.parameters(), lr=lr)
+    matrices = [p for p in student.parameters() if p.dim() >= 2]
+    others = [p for p in student.parameters() if p.dim() < 2]
+    groups = [{"params": matrices, "weight_decay": cfg.weight_decay}, {"params": others, "weight_decay": 0.0}]
+    opt = torch.optim.AdamW(groups, lr=lr)  # with weight_decay 0, Adam's update exactly
     steps_per_epoch = max(1, math.ceil(len(train_idx) / cfg.batch_size))
     sched = torch.optim.lr_scheduler.CosineAnnealingLR(opt, T_max=epochs * steps_per_epoch, eta_min=lr * 0.05)
-    rows = []
+    rows: list[dict] = []
+    best: tuple[float, int, dict] | None = None  # (val KL, epoch, weights)
     for epoch in range(epochs):
         student.train()
         t0 = time.perf_counter()
@@ -116,8 +128,14 @@ def fit(
         row["samples_per_s"] = len(train_idx) / (time.perf_counter() - t0)
         row.update(validate(student, data, val_idx, cfg.labels))
         rows.append(row)
+        if cfg.keep_best_epoch and (best is None or row.get("val_kl", math.inf) < best[0]):
+            best = (row.get("val_kl", math.inf), epoch, {k: v.detach().clone() for k, v in student.state_dict().items()})
         if on_epoch:
             on_epoch(row)
+    if best is not None:
+        student.load_state_dict(best[2])
+        for row in rows:
+            row["kept"] = int(row["epoch"] == best[1])
     return rows
 
 

@@ -108,6 +108,39 @@ def test_the_seed_fixes_the_initial_weights_and_the_training(small_dataset):
     assert not all(torch.equal(trained[0][k], trained[2][k]) for k in trained[0])
 
 
+def test_keep_best_epoch_ends_on_the_epoch_of_lowest_validation_kl(small_dataset, monkeypatch):
+    import distill.train as T
+
+    student, data, idx = _tiny_student_and_data(small_dataset)
+    scripted = iter([3.0, 1.0, 2.0, 4.0])  # epoch 1 is the best; the last is the worst
+    monkeypatch.setattr(T, "validate", lambda *a, **k: {"val_kl": next(scripted)})
+    snapshots = []
+    cfg = TrainConfig(batch_size=256, lr=3e-3, keep_best_epoch=True)
+    rows = fit(student, data, idx, idx, cfg, epochs=4, lr=3e-3, on_epoch=lambda row: snapshots.append(
+        {k: v.clone() for k, v in student.state_dict().items()}))  # fmt: skip
+    assert [r["kept"] for r in rows] == [0, 1, 0, 0]
+    assert all(torch.equal(student.state_dict()[k], snapshots[1][k]) for k in snapshots[1])
+    assert not all(torch.equal(snapshots[3][k], snapshots[1][k]) for k in snapshots[1])
+    with pytest.raises(ValueError, match="keep_best_epoch needs validation"):
+        TrainConfig(keep_best_epoch=True, val_fraction=0.0)
+
+
+def test_weight_decay_shrinks_the_weight_matrices(small_dataset):
+    cfg = StudentConfig(actor_hidden=(64, 64), adapt_hidden=(64,))
+    data = DistillData.from_paths([small_dataset], 10)
+    idx = torch.arange(len(data))
+    trained = {}
+    for wd in (0.0, 0.9):
+        student = init_student(cfg, 0)
+        student.set_normalization(data.normalization(idx))
+        fit(student, data, idx, idx, TrainConfig(batch_size=64, weight_decay=wd), epochs=12, lr=3e-3)
+        trained[wd] = student
+    norm = {wd: sum(float(p.norm()) for p in s.parameters() if p.dim() >= 2) for wd, s in trained.items()}
+    assert norm[0.9] < 0.95 * norm[0.0], norm  # 0.93 measured
+    with pytest.raises(ValueError, match="weight_decay"):
+        TrainConfig(weight_decay=-0.1)
+
+
 def test_checkpoints_round_trip_as_tensors_and_bad_files_get_one_error(small_dataset, tmp_path):
     student, data, idx = _tiny_student_and_data(small_dataset)
     run = tmp_path / "run"
