@@ -93,7 +93,7 @@ def fit(
 ) -> list[dict]:
     """Train ``student`` in place; returns one row of curves per epoch. With
     ``cfg.keep_best_epoch`` the student ends with the weights of the epoch of lowest
-    validation KL (that row has ``kept`` 1)."""
+    validation KL (that row has ``kept`` 1; the last epoch where none was finite)."""
     torch.set_num_threads(cfg.threads)
     gen = torch.Generator().manual_seed(cfg.seed)
     matrices = [p for p in student.parameters() if p.dim() >= 2]
@@ -128,14 +128,17 @@ def fit(
         row["samples_per_s"] = len(train_idx) / (time.perf_counter() - t0)
         row.update(validate(student, data, val_idx, cfg.labels))
         rows.append(row)
-        if cfg.keep_best_epoch and (best is None or row.get("val_kl", math.inf) < best[0]):
-            best = (row.get("val_kl", math.inf), epoch, {k: v.detach().clone() for k, v in student.state_dict().items()})
+        kl = row.get("val_kl", math.nan)  # nan where no validation frame counted: never the best
+        if cfg.keep_best_epoch and math.isfinite(kl) and (best is None or kl < best[0]):
+            best = (kl, epoch, {k: v.detach().clone() for k, v in student.state_dict().items()})
         if on_epoch:
             on_epoch(row)
-    if best is not None:
-        student.load_state_dict(best[2])
+    if cfg.keep_best_epoch:
+        if best is not None:
+            student.load_state_dict(best[2])
+        kept = best[1] if best is not None else epochs - 1  # no finite validation KL: the last epoch stands
         for row in rows:
-            row["kept"] = int(row["epoch"] == best[1])
+            row["kept"] = int(row["epoch"] == kept)
     return rows
 
 

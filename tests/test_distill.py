@@ -121,6 +121,14 @@ def test_keep_best_epoch_ends_on_the_epoch_of_lowest_validation_kl(small_dataset
     assert [r["kept"] for r in rows] == [0, 1, 0, 0]
     assert all(torch.equal(student.state_dict()[k], snapshots[1][k]) for k in snapshots[1])
     assert not all(torch.equal(snapshots[3][k], snapshots[1][k]) for k in snapshots[1])
+    # no finite validation KL (every validation frame masked): the last epoch stands, not the first
+    scripted = iter([float("nan")] * 3)
+    student, data, idx = _tiny_student_and_data(small_dataset)
+    snapshots.clear()
+    rows = fit(student, data, idx, idx, cfg, epochs=3, lr=3e-3, on_epoch=lambda row: snapshots.append(
+        {k: v.clone() for k, v in student.state_dict().items()}))  # fmt: skip
+    assert [r["kept"] for r in rows] == [0, 0, 1]
+    assert all(torch.equal(student.state_dict()[k], snapshots[2][k]) for k in snapshots[2])
     with pytest.raises(ValueError, match="keep_best_epoch needs validation"):
         TrainConfig(keep_best_epoch=True, val_fraction=0.0)
 
