@@ -5,13 +5,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from tawbc_data.experts.trot import BodyPosture, Trot, TrotParams
+from tawbc_data.experts.trot import _ORDERED_SHIFTS, SHIN_PROBES, BodyPosture, Trot, TrotParams, _off_edges_kernel
 from tawbc_data.sim import robot as R
 from tawbc_data.sim.commands import BaseCommand
 from tawbc_data.sim.env import B2Z1Env, EnvConfig
 from tawbc_data.sim.leg_kinematics import foot_positions
 from tawbc_data.sim.mjcf import CONTROL_DT
 from tawbc_data.sim.observation import PROPRIO_SLICES
+from tawbc_data.sim.terrain import STAIR_TREAD, Course, CourseSpec
 
 
 def _walk(terrain, level, command, seed, seconds=5.0, blind=False, params=TrotParams(), lateral=None):
@@ -251,12 +252,14 @@ def test_a_just_landed_stance_foot_turns_the_body_at_once():
     np.testing.assert_allclose(turn[[0, 3]], turn[[1, 2]].mean(), rtol=0.2)
 
 
-@pytest.mark.parametrize(("params", "fast"), [(TrotParams(), True), (TrotParams(behind_height=0.0, behind_pitch=0.0), False)])
+@pytest.mark.parametrize(
+    ("params", "fast"), [(TrotParams(), True), (TrotParams(behind_height=0.0, behind_pitch=0.0, shin_slope=0.0), False)]
+)
 def test_walking_backward_up_a_flight_the_base_rises_and_keeps_its_speed(params, fast):
     """Backward up level-5 stairs, square-on from the tile's centre: the knees bend backward,
     so with the base at its usual height the shins meet the step behind and the robot barely
     moves (about -0.16 m/s of -0.5); raised and pitched where the ground rises toward the
-    rear, it keeps most of its speed."""
+    rear, with footholds whose ground behind stays under the shins, it keeps most of its speed."""
     env = B2Z1Env(EnvConfig(terrain="stairs_up", level=5, base_command_interval_s=3600.0, domain_randomization=False))
     speeds = []
     for seed in (0, 1):
@@ -273,3 +276,61 @@ def test_walking_backward_up_a_flight_the_base_rises_and_keeps_its_speed(params,
                 start = env.base_pos.copy()
         speeds.append(-(env.base_pos[0] - start[0]) / (250 * CONTROL_DT))  # heading 0: backward is -x
     assert (min(speeds) > 0.3) if fast else (max(speeds) < 0.3), speeds
+
+
+@pytest.mark.parametrize("shin_slope", [0.0, 1.0])
+def test_footholds_keep_the_step_behind_under_the_shins(shin_slope):
+    """Facing down a level-6 flight (the knees point up it), a foothold 9 cm in front of the
+    riser behind is level and clear of edges, and stays put without the shin rule; with it,
+    the foothold moves forward on its tread until every probe behind it lies under a line
+    rising 1 m per m: the riser (0.158 m) then lies at least 0.12 m behind (the probes are
+    0.04 m apart), and the foothold still keeps the edge margin of the tread's front."""
+    course = Course(CourseSpec.tile("stairs_up", 6, seed=0))
+    xs = np.linspace(1.0, 3.0, 4001)
+    rise = np.diff(course.height(xs, np.zeros_like(xs)))
+    risers = xs[1:][rise > 0.1]  # x of the risers climbing toward +x
+    riser, step = risers[2], float(rise[rise > 0.1][2])
+    assert step == pytest.approx(0.158, abs=1e-6)
+    foothold = np.array([[riser - 0.09, 0.0]])
+    heading = np.array([-1.0, 0.0])
+    out = _off_edges_kernel(foothold, heading, 0.07, shin_slope, _ORDERED_SHIFTS, course.kernel_args)
+    if shin_slope == 0.0:
+        np.testing.assert_allclose(out, foothold)
+        return
+    behind = riser - out[0, 0]
+    assert 0.12 <= behind <= STAIR_TREAD - 0.07 + 1e-9, behind
+    assert abs(out[0, 1]) < 1e-9  # moved along the heading only
+    probes = out[0, 0] + SHIN_PROBES
+    ground = course.height(probes, np.zeros_like(probes)) - course.height(out[0, 0], 0.0)
+    assert np.all(ground <= shin_slope * SHIN_PROBES + 1e-9)
+
+
+def _climb(params, seed, seconds=4.0):
+    """(mean base pitch, mean forward speed) walking forward up a level-6 flight square-on at
+    0.8 m/s, from the tile's centre, over the last ``seconds`` - 1 s."""
+    env = B2Z1Env(EnvConfig(terrain="stairs_up", level=6, base_command_interval_s=3600.0, domain_randomization=False))
+    obs, info = env.reset(seed=seed, options={"spawn": (0.0, 0.0, 0.0)})
+    env.set_base_command(BaseCommand(0.8, 0.0))
+    trot = Trot(env.course, params)
+    pitch, start = [], None
+    for t in range(round(seconds / CONTROL_DT)):
+        q = obs["proprio"][PROPRIO_SLICES["q"]][:12].astype(np.float64)
+        target = trot.targets(info, np.array([0.8, 0.0]), info["gait_phase"], BodyPosture(), q)
+        obs, _, terminated, _, info = env.step((target - R.DEFAULT_LEG_Q) / env.config.action_scale)
+        assert not terminated
+        if t == 50:
+            start = env.base_pos.copy()
+        if t >= 50:
+            pitch.append(np.arcsin(-env.base_rot[2, 0]))
+    return float(np.mean(pitch)), float((env.base_pos[0] - start[0]) / (seconds - 1.0 - CONTROL_DT))
+
+
+def test_climbing_a_flight_the_base_pitches_further_with_it():
+    """Facing up a level-6 flight the base follows ``climb_pitch`` more of the ground's pitch,
+    nose up (negative pitch), than ``terrain_pitch`` alone gives: about 0.1 rad on these
+    steps; climbing square-on at 0.8 m/s the rear feet then kept their reach (docs/RESULTS.md,
+    twentieth session: stairs-up E_v and r_c fell on the tuning cells)."""
+    for seed in (0, 1):
+        with_climb, _ = _climb(TrotParams(), seed)
+        without, _ = _climb(TrotParams(climb_pitch=0.0), seed)
+        assert with_climb < without - 0.04, (seed, with_climb, without)

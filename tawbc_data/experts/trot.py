@@ -15,10 +15,12 @@ that it can label states another policy visited:
 
 - ground: the plane through the four latest touchdown points (the feet's own map of the
   ground); the desired base sits ``BodyPosture.height`` above it, pitched with it by
-  ``TrotParams.terrain_pitch`` on top of the posture's own pitch and roll; where the ground
-  rises toward the rear (walking backward up a flight, forward down one) the base also rises
-  and pitches further nose down with that slope (``behind_height``, ``behind_pitch``,
-  low-passed): the knees bend backward, and the shins met the step behind;
+  ``TrotParams.terrain_pitch`` on top of the posture's own pitch and roll, and by
+  ``climb_pitch`` more where the ground rises ahead (the rear feet kept their reach climbing
+  square-on); where the ground rises toward the rear (walking backward up a flight, forward
+  down one) the base also rises and pitches further nose down with that slope
+  (``behind_height``, ``behind_pitch``, low-passed): the knees bend backward, and the shins
+  met the step behind;
 - stance feet stay where they are in the world and are mapped into the desired base
   frame, which leads the actual one by the commanded motion over a short horizon (with
   velocity damping, stronger across the heading; the push capped at ``max_push`` and at
@@ -33,7 +35,9 @@ that it can label states another policy visited:
 - swing feet lift, move and set down toward a Raibert foothold (the foot's nominal place,
   ``sim.gait.NOMINAL_FEET``, at mid-stance plus a velocity-error term); with the terrain
   known the apex clears the highest terrain on the path and the foothold is moved off stair
-  edges.
+  edges and, where it can be, to a spot whose ground behind (the knees' side) stays under the
+  shin (``shin_slope``): walking backward up a flight, the shins of feet set down just in
+  front of a riser caught on it.
 """
 
 from __future__ import annotations
@@ -62,6 +66,7 @@ LEG_HI = np.tile([R.JOINT_RANGE[p][1] for p in R.LEG_PARTS], 4)
 # foothold shifts tried to keep off edges: along the heading and across it (m)
 _ALONG, _ACROSS = np.meshgrid(np.linspace(-0.16, 0.16, 17), np.linspace(-0.08, 0.08, 9), indexing="ij")
 EDGE_SHIFTS = np.stack([_ALONG.ravel(), _ACROSS.ravel()], axis=1)
+SHIN_PROBES = np.arange(1, 8) * 0.04  # m behind a foothold where its shin passes
 EDGE_ORDER = np.argsort(np.hypot(EDGE_SHIFTS[:, 0], 2 * EDGE_SHIFTS[:, 1]), kind="stable")  # prefer small, along
 
 
@@ -91,6 +96,8 @@ class TrotParams:
     behind_pitch: float = 0.3  # extra share of that slope the base pitches with, nose down (0: off)
     behind_tau: float = 0.3  # s: time constant of the low-pass on that slope
     lat_damping: float = 0.1  # s: taken off on top of that per m/s of lateral velocity (heading frame)
+    climb_pitch: float = 0.3  # extra share of the ground's pitch the base follows where it rises ahead (0: off)
+    shin_slope: float = 1.0  # footholds keep the ground behind them (the knees' side) below this rise per m (0: off)
 
 
 @dataclass
@@ -182,7 +189,7 @@ _XY_SLACK, _YAW_SLACK, _REACH_DOWN, _EDGE = _P["xy_slack"], _P["yaw_slack"], _P[
 _TERRAIN_PITCH, _SAMPLES, _UNDER = _P["terrain_pitch"], _P["path_samples"], _P["set_down_under_foot"]
 _LATE_START, _PUSH_MU, _RAMP = _P["late_start"], _P["push_per_friction"], _P["stance_ramp"]
 _BEHIND_H, _BEHIND_P, _BEHIND_TAU = _P["behind_height"], _P["behind_pitch"], _P["behind_tau"]
-_LAT_DAMP = _P["lat_damping"]
+_LAT_DAMP, _SHIN, _CLIMB_P = _P["lat_damping"], _P["shin_slope"], _P["climb_pitch"]
 _ORDERED_SHIFTS = np.ascontiguousarray(EDGE_SHIFTS[EDGE_ORDER])
 _TOTAL_MASS = R.total_mass()
 
@@ -285,7 +292,8 @@ def _trot_step(base_pos, base_quat, vel_w, ang_vel_b, feet_w, contact, payload, 
     behind = behind_f[0]  # the ground rises toward the rear: the shins meet the step behind
     des_pos = np.array([lead[0], lead[1], ground_z + posture[0] + p[_BEHIND_H] * behind])
     des_roll = posture[2]
-    des_pitch = posture[1] - p[_TERRAIN_PITCH] * np.arctan(slope_fwd) + p[_BEHIND_P] * np.arctan(behind)
+    des_pitch = (posture[1] - p[_TERRAIN_PITCH] * np.arctan(slope_fwd) + p[_BEHIND_P] * np.arctan(behind)
+                 - p[_CLIMB_P] * np.arctan(max(slope_fwd, 0.0)))  # fmt: skip
     des_rot = mat_from_rpy(des_roll, des_pitch, des_yaw)
     rpy = rpy_from_mat(base_rot)
 
@@ -310,7 +318,7 @@ def _trot_step(base_pos, base_quat, vel_w, ang_vel_b, feet_w, contact, payload, 
                     + p[_RAIBERT] * (vel_w[1] - v_cmd[1]))  # fmt: skip
         start = liftoff[k]
         if perceptive:
-            fh = _off_edges_kernel(fh, heading, p[_EDGE], _ORDERED_SHIFTS, course_args)
+            fh = _off_edges_kernel(fh, heading, p[_EDGE], p[_SHIN], _ORDERED_SHIFTS, course_args)
             ground_td = _height1(fh[0, 0], fh[0, 1], course_args)
             n_s = int(p[_SAMPLES])
             xs, ys, hs = np.empty(n_s), np.empty(n_s), np.empty(n_s)
@@ -367,14 +375,19 @@ def _trot_step(base_pos, base_quat, vel_w, ang_vel_b, feet_w, contact, payload, 
 
 
 # compiled: candidates are tried nearest first and the search stops at the first level
-# spot, where the vectorised numpy version had to test all 153 x 5 probes per foot
+# spot, where the vectorised numpy version had to test all 153 x 5 probes per foot. With
+# ``shin_slope`` > 0 it goes on to the first level spot that also keeps the ground behind
+# under the shin (a line rising ``shin_slope`` per m behind the foothold); where none does,
+# the first level spot stands
 @numba.njit(cache=True)
-def _off_edges_kernel(foothold, heading, margin, shifts, course_args):
+def _off_edges_kernel(foothold, heading, margin, shin_slope, shifts, course_args):
     side = np.array([-heading[1], heading[0]])
     probe = np.array([[0.0, 0.0], [margin, 0.0], [-margin, 0.0], [0.0, margin], [0.0, -margin]])
     out = foothold.copy()
     xs, ys, h = np.empty(5), np.empty(5), np.empty(5)
+    bx, by, hb = np.empty(SHIN_PROBES.shape[0]), np.empty(SHIN_PROBES.shape[0]), np.empty(SHIN_PROBES.shape[0])
     for f in range(foothold.shape[0]):
+        found = False
         for c in range(shifts.shape[0]):
             cx = foothold[f, 0] + shifts[c, 0] * heading[0] + shifts[c, 1] * side[0]
             cy = foothold[f, 1] + shifts[c, 0] * heading[1] + shifts[c, 1] * side[1]
@@ -382,7 +395,23 @@ def _off_edges_kernel(foothold, heading, margin, shifts, course_args):
                 xs[j] = cx + probe[j, 0] * heading[0] + probe[j, 1] * side[0]
                 ys[j] = cy + probe[j, 0] * heading[1] + probe[j, 1] * side[1]
             course_height_kernel(xs, ys, h, *course_args)
-            if h.max() - h.min() < 0.01:
+            if h.max() - h.min() >= 0.01:
+                continue
+            if not found:  # the nearest level spot: the answer unless a spot also clears the shins
+                out[f, 0], out[f, 1] = cx, cy
+                found = True
+                if shin_slope <= 0:
+                    break
+            # the knees bend backward: the ground behind a foot must stay below its shin
+            for j in range(SHIN_PROBES.shape[0]):
+                bx[j] = cx - SHIN_PROBES[j] * heading[0]
+                by[j] = cy - SHIN_PROBES[j] * heading[1]
+            course_height_kernel(bx, by, hb, *course_args)
+            clear = True
+            for j in range(SHIN_PROBES.shape[0]):
+                if hb[j] - h[0] > shin_slope * SHIN_PROBES[j]:
+                    clear = False
+            if clear:
                 out[f, 0], out[f, 1] = cx, cy
                 break
     return out
