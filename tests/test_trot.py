@@ -278,13 +278,14 @@ def test_walking_backward_up_a_flight_the_base_rises_and_keeps_its_speed(params,
     assert (min(speeds) > 0.3) if fast else (max(speeds) < 0.3), speeds
 
 
-@pytest.mark.parametrize("shin_slope", [0.0, 1.0])
+@pytest.mark.parametrize("shin_slope", [0.0, 0.3, 1.0])
 def test_footholds_keep_the_step_behind_under_the_shins(shin_slope):
     """Facing down a level-6 flight (the knees point up it), a foothold 9 cm in front of the
     riser behind is level and clear of edges, and stays put without the shin rule; with it,
     the foothold moves forward on its tread until every probe behind it lies under a line
     rising 1 m per m: the riser (0.158 m) then lies at least 0.12 m behind (the probes are
-    0.04 m apart), and the foothold still keeps the edge margin of the tread's front."""
+    0.04 m apart), and the foothold still keeps the edge margin of the tread's front. A line
+    rising 0.3 m per m no spot on the tread can clear: the nearest level spot stands."""
     course = Course(CourseSpec.tile("stairs_up", 6, seed=0))
     xs = np.linspace(1.0, 3.0, 4001)
     rise = np.diff(course.height(xs, np.zeros_like(xs)))
@@ -294,7 +295,7 @@ def test_footholds_keep_the_step_behind_under_the_shins(shin_slope):
     foothold = np.array([[riser - 0.09, 0.0]])
     heading = np.array([-1.0, 0.0])
     out = _off_edges_kernel(foothold, heading, 0.07, shin_slope, _ORDERED_SHIFTS, course.kernel_args)
-    if shin_slope == 0.0:
+    if shin_slope < 0.5:
         np.testing.assert_allclose(out, foothold)
         return
     behind = riser - out[0, 0]
