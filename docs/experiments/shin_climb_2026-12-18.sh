@@ -7,6 +7,7 @@
 #   types     the kept setting and the old trot on cells of every type, seeds 965,000 and 966,000
 #   heldout   pi_l, BL+IK and pi_s on issue 3's held-out cells (seed 1,600,000; experts40_2026-12-15.sh)
 #   fresh     pi_l on the stairs on fresh seeds (1,700,000); OLD=DIR runs the same from a checkout of the old trot
+#   level5    pi_l on stairs level 5 only, seeds 1,800,000 and 1,900,000 (r_c on more seed sets); OLD=DIR as above
 # The old trot is '{"shin_slope": 0, "climb_pitch": 0}' on this code (the kernel takes the same path).
 set -euo pipefail
 B=${B:-.venv/bin}
@@ -50,5 +51,17 @@ case "${STEP:?set STEP}" in
     else
       one new stairs_up & one new stairs_down; wait
     fi ;;
+  level5)
+    E=${E:-runs/rc22}
+    mkdir -p "$E"
+    tag=${OLD:+old}
+    tag=${tag:-new}
+    for seed in 1800000 1900000; do
+      for kind in stairs_up stairs_down; do
+        PYTHONPATH="${OLD:-}" OMP_NUM_THREADS=1 $B/tawbc-eval --policy loco --terrain $kind --levels 5-5 --episodes 40 \
+          --targets-per-episode 4 --seed $seed --out "$E/${tag}_${kind}_$seed" > "$E/${tag}_${kind}_$seed.log" 2>&1 &
+      done
+      wait
+    done ;;
   *) echo "unknown STEP $STEP" >&2; exit 2 ;;
 esac
