@@ -12,6 +12,7 @@ from tawbc_data.sim.env import B2Z1Env, EnvConfig
 from tawbc_data.sim.leg_kinematics import foot_positions
 from tawbc_data.sim.mjcf import CONTROL_DT
 from tawbc_data.sim.observation import PROPRIO_SLICES
+from tawbc_data.sim.rotations import rpy_from_mat
 from tawbc_data.sim.terrain import STAIR_TREAD, Course, CourseSpec
 
 
@@ -306,32 +307,30 @@ def test_footholds_keep_the_step_behind_under_the_shins(shin_slope):
     assert np.all(ground <= shin_slope * SHIN_PROBES + 1e-9)
 
 
-def _climb(params, seed, seconds=4.0):
-    """(mean base pitch, mean forward speed) walking forward up a level-6 flight square-on at
-    0.8 m/s, from the tile's centre, over the last ``seconds`` - 1 s."""
+def _climb_pitch(params, seed, seconds=4.0):
+    """Mean base pitch walking forward up a level-6 flight square-on at 0.8 m/s, from the
+    tile's centre, after the first second."""
     env = B2Z1Env(EnvConfig(terrain="stairs_up", level=6, base_command_interval_s=3600.0, domain_randomization=False))
     obs, info = env.reset(seed=seed, options={"spawn": (0.0, 0.0, 0.0)})
     env.set_base_command(BaseCommand(0.8, 0.0))
     trot = Trot(env.course, params)
-    pitch, start = [], None
+    pitch = []
     for t in range(round(seconds / CONTROL_DT)):
         q = obs["proprio"][PROPRIO_SLICES["q"]][:12].astype(np.float64)
         target = trot.targets(info, np.array([0.8, 0.0]), info["gait_phase"], BodyPosture(), q)
         obs, _, terminated, _, info = env.step((target - R.DEFAULT_LEG_Q) / env.config.action_scale)
         assert not terminated
-        if t == 50:
-            start = env.base_pos.copy()
         if t >= 50:
-            pitch.append(np.arcsin(-env.base_rot[2, 0]))
-    return float(np.mean(pitch)), float((env.base_pos[0] - start[0]) / (seconds - 1.0 - CONTROL_DT))
+            pitch.append(rpy_from_mat(env.base_rot)[1])
+    return float(np.mean(pitch))
 
 
 def test_climbing_a_flight_the_base_pitches_further_with_it():
     """Facing up a level-6 flight the base follows ``climb_pitch`` more of the ground's pitch,
-    nose up (negative pitch), than ``terrain_pitch`` alone gives: about 0.1 rad on these
+    nose up (negative pitch), than ``terrain_pitch`` alone gives: 0.06-0.11 rad more on these
     steps; climbing square-on at 0.8 m/s the rear feet then kept their reach (docs/RESULTS.md,
     twentieth session: stairs-up E_v and r_c fell on the tuning cells)."""
     for seed in (0, 1):
-        with_climb, _ = _climb(TrotParams(), seed)
-        without, _ = _climb(TrotParams(climb_pitch=0.0), seed)
+        with_climb = _climb_pitch(TrotParams(), seed)
+        without = _climb_pitch(TrotParams(climb_pitch=0.0), seed)
         assert with_climb < without - 0.04, (seed, with_climb, without)

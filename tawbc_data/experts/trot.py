@@ -411,6 +411,7 @@ def _off_edges_kernel(foothold, heading, margin, shin_slope, shifts, course_args
             for j in range(SHIN_PROBES.shape[0]):
                 if hb[j] - h[0] > shin_slope * SHIN_PROBES[j]:
                     clear = False
+                    break
             if clear:
                 out[f, 0], out[f, 1] = cx, cy
                 break
