@@ -49,7 +49,7 @@ from tawbc_data.sim.commands import (
 )
 from tawbc_data.sim.env import B2Z1Env, EnvConfig
 from tawbc_data.sim.mjcf import CONTROL_DT
-from tawbc_data.sim.rotations import geodesic_angle, mat_from_quat, rpy_from_mat, yaw_from_quat
+from tawbc_data.sim.rotations import geodesic_angle, mat_from_quat, yaw_from_quat
 from tawbc_data.sim.terrain import NUM_LEVELS, TERRAIN_TYPES, TILE_SIZE
 
 REACH_MOVE_S, REACH_HOLD_S, REACH_CHECK_S = 1.5, 1.5, 0.5
@@ -80,7 +80,8 @@ LOG_DIR = "episodes"  # <out>/episodes: the evaluation episodes as a dataset (--
 
 @dataclass
 class EpisodeLog:
-    """What the metrics read from one episode, frame by frame."""
+    """What the metrics read from one episode, one entry per frame: the state before each step,
+    the frames a ``--log`` dataset holds, so that tawbc-report finds the same numbers in it."""
 
     base_quat: list = field(default_factory=list)
     lin_vel: list = field(default_factory=list)
@@ -91,13 +92,13 @@ class EpisodeLog:
     goal_pos: list = field(default_factory=list)
     goal_quat: list = field(default_factory=list)
     foot_force: list = field(default_factory=list)
-    foot_vel: list = field(default_factory=list)
-    pitch: list = field(default_factory=list)
+    foot_pos: list = field(default_factory=list)
     base_pos: list = field(default_factory=list)
     fell: bool = False
     stopped: bool = False  # ended by run_episode's ``stop`` condition
+    end_pos: np.ndarray | None = None  # the base position after the last step
 
-    def record(self, info: dict, prev_feet: np.ndarray) -> None:
+    def record(self, info: dict) -> None:
         self.base_pos.append(info["base_pos"])
         self.base_quat.append(info["base_quat"])
         self.lin_vel.append(info["base_lin_vel"])
@@ -108,8 +109,16 @@ class EpisodeLog:
         self.goal_pos.append(info["ee_goal_pos"])
         self.goal_quat.append(info["ee_goal_quat"])
         self.foot_force.append(info["contact_forces"])
-        self.foot_vel.append((info["foot_pos"] - prev_feet) / CONTROL_DT)
-        self.pitch.append(rpy_from_mat(mat_from_quat(info["base_quat"]))[1])
+        self.foot_pos.append(info["foot_pos"])
+
+    @property
+    def pitch(self) -> np.ndarray:
+        return M.base_pitch(self.base_quat)
+
+    def sums(self) -> dict:
+        """``metrics.episode_sums`` of this episode, with its frame count and fall."""
+        inputs = {k: getattr(self, k) for keys in M.EPISODE_INPUTS.values() for k in keys}
+        return {**M.episode_sums(inputs, 1.0 / CONTROL_DT), "frames": len(self.command), "fell": self.fell}
 
 
 def run_episode(
@@ -144,16 +153,16 @@ def run_episode(
         if operator is not None:
             operator(t, info)
         mean, _ = policy.act(batch_obs([obs]), [info])
-        prev_feet = info["foot_pos"]
+        log.record(info)
         state = observed_state(obs, info, env) if buf is not None else None
         obs, reward, terminated, truncated, info = env.step(mean[0])
-        log.record(info, prev_feet)
         if buf is not None:
             buf.add({**state, F.REWARD: reward})
         log.stopped = stop is not None and bool(stop(info))
         if terminated or truncated or log.stopped:
             break
     log.fell = bool(info["fall"] or info["numerical_instability"])
+    log.end_pos = np.asarray(info["base_pos"]).copy()
     if buf is not None:
         meta = {**episode_meta(env, seed, policy.name, log.fell), **(extra or {})}
         if stop is not None:
@@ -167,24 +176,12 @@ def run_episode(
 
 
 def cell_metrics(logs: list[EpisodeLog]) -> dict[str, float]:
-    cat = {k: np.concatenate([np.asarray(getattr(lg, k)) for lg in logs]) for k in ("base_quat", "lin_vel", "ang_vel", "command")}
-    heading, yaw_rate = M.heading_velocities(cat["base_quat"], cat["lin_vel"], cat["ang_vel"])
-    e_v, e_yaw = M.velocity_errors(heading, yaw_rate, cat["command"])
-    e_p = np.concatenate([np.linalg.norm(np.asarray(lg.ee_pos) - np.asarray(lg.goal_pos), axis=1) for lg in logs])
-    e_o = np.concatenate([M.geodesic_angles(np.asarray(lg.ee_quat), np.asarray(lg.goal_quat)) for lg in logs])
-    unexpected = total = 0
-    for lg in logs:
-        u, t = M.contact_phases(np.asarray(lg.foot_force), np.asarray(lg.foot_vel))
-        unexpected, total = unexpected + u, total + t
+    """The metrics of a group of episodes (a terrain cell, a mixed-course segment), pooled as
+    tawbc-report pools them."""
+    m = M.pool(lg.sums() for lg in logs)
     falls = sum(bool(lg.fell) for lg in logs)
     return {
-        "E_v": e_v,
-        "E_yaw": e_yaw,
-        "E_eep": float(e_p.mean()),
-        "E_eeo": float(e_o.mean()),
-        "success": M.success_rate(lg.fell for lg in logs),
-        "r_c": 100.0 * unexpected / total if total else 0.0,
-        "pitch_range": float(np.mean([M.pitch_range(lg.pitch) for lg in logs])),
+        **{k: m[k] for k in ("E_v", "E_yaw", "E_eep", "E_eeo", "success", "r_c", "pitch_range")},
         "episodes": len(logs),
         "falls": falls,
         "success_ci95": list(M.success_interval(len(logs) - falls, len(logs))),
@@ -293,7 +290,8 @@ STEER_YAW_GAIN, STEER_Y_GAIN, STEER_MAX = 1.5, 0.5, 0.5  # the scripted operator
 
 
 def _sub_log(log: EpisodeLog, start: int, stop: int) -> EpisodeLog:
-    out = EpisodeLog(fell=log.fell, stopped=log.stopped)
+    """Frames [start, stop) of an episode; the fall, if any, belongs to the part it ended in."""
+    out = EpisodeLog(fell=log.fell and stop >= len(log.command), stopped=log.stopped)
     for f in dataclasses.fields(EpisodeLog):
         if f.type == "list":
             setattr(out, f.name, getattr(log, f.name)[start:stop])
@@ -345,12 +343,13 @@ def mixed_course(policy_name: str, episodes: int, seed: int, level: int, writer=
             max_steps=max_steps,
             task=task_name(policy.name, "the mixed course", level),
         )
-        n = len(log.pitch)
-        reach_logs.append(_sub_log(log, 0, min(n, reach_steps)))
-        if n > reach_steps:
-            walk_logs.append(_sub_log(log, reach_steps, n))
+        n, split = len(log.command), M.first_walking_frame(np.asarray(log.command))  # as tawbc-report splits
+        if split > 1:
+            reach_logs.append(_sub_log(log, 0, split))
+        if n - split > 1:
+            walk_logs.append(_sub_log(log, split, n))
         done.append(log.stopped and not log.fell)
-        progress.append(float(np.clip((log.base_pos[-1][0] - start_x) / (end_x - start_x), 0.0, 1.0)))
+        progress.append(float(np.clip((log.end_pos[0] - start_x) / (end_x - start_x), 0.0, 1.0)))
         print(f"mixed course {i + 1}/{episodes}: {'done' if done[-1] else 'fell' if log.fell else 'too slow'}, "
               f"{progress[-1]:.0%} of the way", flush=True)  # fmt: skip
     return {

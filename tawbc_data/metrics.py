@@ -26,7 +26,7 @@ from collections.abc import Iterable, Mapping
 
 import numpy as np
 
-from tawbc_data.sim.rotations import yaw_from_quat
+from tawbc_data.sim.rotations import mat_from_quat, rpy_from_mat, yaw_from_quat
 
 REACH_POS_TOL = 0.03  # m
 REACH_ROT_TOL = 0.2  # rad
@@ -39,13 +39,6 @@ TOUCH_FORCE = 5.0  # N: below this a foot does not touch the terrain
 HORIZONTAL_IMPACT_RATIO = 3.0
 SLIP_SPEED = 0.15  # m/s
 SLIP_FRAMES = 3
-
-
-def velocity_errors(lin_vel_heading: np.ndarray, yaw_rate: np.ndarray, command: np.ndarray) -> tuple[float, float]:
-    """(E_v, E_yaw) from (T, 2) heading-frame velocities, (T,) yaw rates and (T, 2) commands."""
-    lin_vel_heading, yaw_rate, command = (np.asarray(a, dtype=np.float64) for a in (lin_vel_heading, yaw_rate, command))
-    e_v = np.hypot(lin_vel_heading[:, 0] - command[:, 0], lin_vel_heading[:, 1])
-    return float(e_v.mean()), float(np.abs(yaw_rate - command[:, 1]).mean())
 
 
 def heading_velocities(
@@ -63,18 +56,27 @@ def heading_velocities(
     return heading, np.sum(row * np.asarray(ang_vel_base, dtype=np.float64), axis=1)
 
 
+def velocity_errors(base_quat, lin_vel_world, ang_vel_base, command) -> tuple[np.ndarray, np.ndarray]:
+    """Per-frame (E_v, E_yaw) from (T, 4) wxyz base quaternions, world-frame linear and
+    base-frame angular velocities and (T, 2) commands (v_x in the heading frame, yaw rate)."""
+    heading, yaw_rate = heading_velocities(base_quat, lin_vel_world, ang_vel_base)
+    command = np.asarray(command, dtype=np.float64)
+    return np.hypot(heading[:, 0] - command[:, 0], heading[:, 1]), np.abs(yaw_rate - command[:, 1])
+
+
+def ee_errors(ee_pos, ee_quat, goal_pos, goal_quat) -> tuple[np.ndarray, np.ndarray]:
+    """Per-frame (E_eep, E_eeo): position distance and geodesic angle to the goal."""
+    e_p = np.linalg.norm(np.asarray(ee_pos, dtype=np.float64) - np.asarray(goal_pos, dtype=np.float64), axis=-1)
+    return e_p, geodesic_angles(ee_quat, goal_quat)
+
+
 def tracking_errors(
     base_quat, lin_vel_world, ang_vel_base, command, ee_pos, ee_quat, goal_pos, goal_quat
 ) -> dict[str, np.ndarray]:
     """Per-frame E_v, E_yaw, E_eep, E_eeo: the paper's tracking errors before averaging."""
-    heading, yaw_rate = heading_velocities(base_quat, lin_vel_world, ang_vel_base)
-    command = np.asarray(command, dtype=np.float64)
-    return {
-        "E_v": np.hypot(heading[:, 0] - command[:, 0], heading[:, 1]),
-        "E_yaw": np.abs(yaw_rate - command[:, 1]),
-        "E_eep": np.linalg.norm(np.asarray(ee_pos) - np.asarray(goal_pos), axis=-1),
-        "E_eeo": geodesic_angles(ee_quat, goal_quat),
-    }
+    e_v, e_yaw = velocity_errors(base_quat, lin_vel_world, ang_vel_base, command)
+    e_p, e_o = ee_errors(ee_pos, ee_quat, goal_pos, goal_quat)
+    return {"E_v": e_v, "E_yaw": e_yaw, "E_eep": e_p, "E_eeo": e_o}
 
 
 def geodesic_angles(q1: np.ndarray, q2: np.ndarray) -> np.ndarray:
@@ -83,15 +85,77 @@ def geodesic_angles(q1: np.ndarray, q2: np.ndarray) -> np.ndarray:
     return 2.0 * np.arccos(np.clip(dot, 0.0, 1.0))
 
 
-def ee_errors(ee_pos, ee_quat, goal_pos, goal_quat) -> tuple[float, float]:
-    """(E_eep, E_eeo): mean position distance and mean geodesic angle over frames."""
-    e_p = np.linalg.norm(np.asarray(ee_pos) - np.asarray(goal_pos), axis=-1)
-    return float(e_p.mean()), float(geodesic_angles(ee_quat, goal_quat).mean())
-
-
 def pitch_range(pitch: np.ndarray) -> float:
     pitch = np.asarray(pitch)
     return float(pitch.max() - pitch.min())
+
+
+def base_pitch(quat_wxyz: np.ndarray) -> np.ndarray:
+    """Base pitch (rad) of (T, 4) wxyz quaternions."""
+    return np.array([rpy_from_mat(mat_from_quat(q))[1] for q in np.asarray(quat_wxyz, dtype=np.float64)])
+
+
+# what episode_sums reads, per group of metrics (a group whose inputs are missing is not computed)
+EPISODE_INPUTS = {
+    "velocity": ("base_quat", "lin_vel", "ang_vel", "command"),  # E_v, E_yaw
+    "ee": ("ee_pos", "ee_quat", "goal_pos", "goal_quat"),  # E_eep, E_eeo
+    "contacts": ("foot_pos", "foot_force"),  # r_c
+    "pitch": ("base_quat",),  # pitch range
+}
+
+
+def episode_sums(frames: Mapping[str, np.ndarray], fps: float) -> dict:
+    """One episode's share of the pooled metrics (``pool``), from its frames: the state before
+    each step, as a logged dataset holds it, keyed as ``EPISODE_INPUTS`` (lin_vel in the world
+    frame, ang_vel in the base frame, foot_pos and foot_force (T, 12) or (T, 4, 3)). Sums of the
+    per-frame tracking errors, the contact phases (foot velocities from successive frames, so
+    from the second frame on) and the pitch range. tawbc-eval and tawbc-report both compute
+    their figures here, so the same episodes give the same numbers."""
+    f = {k: np.asarray(v, dtype=np.float64) for k, v in frames.items()}
+    have = {group: all(k in f for k in keys) for group, keys in EPISODE_INPUTS.items()}
+    out: dict = {}
+    if have["velocity"]:
+        e_v, e_yaw = velocity_errors(f["base_quat"], f["lin_vel"], f["ang_vel"], f["command"])
+        out["sum_E_v"], out["sum_E_yaw"] = float(e_v.sum()), float(e_yaw.sum())
+    if have["ee"]:
+        e_p, e_o = ee_errors(f["ee_pos"], f["ee_quat"], f["goal_pos"], f["goal_quat"])
+        out["sum_E_eep"], out["sum_E_eeo"] = float(e_p.sum()), float(e_o.sum())
+    if have["contacts"]:
+        n = len(f["foot_pos"])
+        feet, force = f["foot_pos"].reshape(n, 4, 3), f["foot_force"].reshape(n, 4, 3)
+        out["contacts_unexpected"], out["contacts_total"] = contact_phases(force[1:], np.diff(feet, axis=0) * fps)
+    if have["pitch"]:
+        out["pitch"] = base_pitch(f["base_quat"])
+        out["pitch_range"] = pitch_range(out["pitch"])
+    return out
+
+
+def first_walking_frame(command: np.ndarray) -> int:
+    """Where the mixed course's reach segment ends: the first frame of (T, 2) base commands
+    that is not a standing one (T when none)."""
+    moving = np.flatnonzero(np.any(np.asarray(command) != 0.0, axis=1))
+    return int(moving[0]) if len(moving) else len(command)
+
+
+FRAME_METRICS = ("E_v", "E_yaw", "E_eep", "E_eeo")
+
+
+def pool(records: Iterable[Mapping]) -> dict[str, float]:
+    """Metrics over a group of episodes, each an ``episode_sums`` record with its ``frames``
+    (count) and ``fell``: frame-pooled errors, phase-pooled r_c, the mean pitch range, the
+    success rate; a metric no record holds is nan."""
+    records = list(records)
+    out = {"episodes": len(records), "frames": sum(r["frames"] for r in records)}
+    out["success"] = success_rate(r["fell"] for r in records)
+    for m in FRAME_METRICS:
+        have = [r for r in records if f"sum_{m}" in r]
+        out[m] = sum(r[f"sum_{m}"] for r in have) / sum(r["frames"] for r in have) if have else float("nan")
+    have = [r for r in records if "contacts_total" in r]
+    total = sum(r["contacts_total"] for r in have)
+    out["r_c"] = 100.0 * sum(r["contacts_unexpected"] for r in have) / total if total else float("nan")
+    have = [r["pitch_range"] for r in records if "pitch_range" in r]
+    out["pitch_range"] = float(np.mean(have)) if have else float("nan")
+    return out
 
 
 def convex_hull_volume(points: np.ndarray) -> float:
@@ -137,12 +201,6 @@ def contact_phases(foot_force: np.ndarray, foot_vel: np.ndarray) -> tuple[int, i
             slip_run = max((e - s for s, e in _runs(sliding[start + 1 : end, k])), default=0)
             unexpected += bool(impact[start:end, k].any() or slip_run >= SLIP_FRAMES)
     return unexpected, total
-
-
-def contact_rate(foot_force: np.ndarray, foot_vel: np.ndarray) -> float:
-    """r_c in % (0 when no foot ever touched)."""
-    unexpected, total = contact_phases(foot_force, foot_vel)
-    return 100.0 * unexpected / total if total else 0.0
 
 
 def success_rate(fell: Iterable[bool]) -> float:

@@ -30,7 +30,6 @@ from tawbc_data import metrics as M
 from tawbc_data import paper
 from tawbc_data.dataset import DatasetError, find_datasets, reach_tests
 from tawbc_data.dataset import features as F
-from tawbc_data.dataset.mcap_log import base_pitch
 from tawbc_data.sim import robot as R
 from tawbc_data.sim.terrain import TERRAIN_TYPES
 
@@ -42,7 +41,6 @@ METRIC_FEATURES = {
     "r_c": (F.CONTACT_FORCE, F.FOOT_POS),
     "pitch_range": (F.BASE_POSE,),
 }
-FRAME_METRICS = ("E_v", "E_yaw", "E_eep", "E_eeo")
 COLUMNS = ("success", "E_v", "E_yaw", "E_eep", "E_eeo", "r_c", "pitch_range")
 
 
@@ -78,24 +76,23 @@ def episode_records(paths: list[str | Path]) -> tuple[list[dict], list[str]]:
             rec = {"dataset": str(root), "episode": e, "frames": n, "driver": meta.get("driver", "unknown")}
             rec.update(terrain=meta.get("terrain", "unknown"), level=meta.get("level", -1), fell=bool(meta.get("fell", False)))
             rec["suite"] = suite_of(meta)
-            rec.update(_episode_sums(c, computable))
+            rec.update(_episode_sums(c))
             if rec["suite"] == "mixed" and F.BASE_COMMAND in c:
-                rec["segments"] = _mixed_segments(c, computable, rec, bool(meta.get("finished", False)))
+                rec["segments"] = _mixed_segments(c, rec, bool(meta.get("finished", False)))
             records.append(rec)
     return records, problems
 
 
-def _mixed_segments(c: dict[str, np.ndarray], computable: list[str], rec: dict, finished: bool) -> dict:
+def _mixed_segments(c: dict[str, np.ndarray], rec: dict, finished: bool) -> dict:
     """A mixed-course episode as its two segments: the standing reach (the frames before the
     first walking command) and the traverse (the rest)."""
-    moving = np.flatnonzero(np.any(c[F.BASE_COMMAND] != 0.0, axis=1))
-    split = int(moving[0]) if len(moving) else len(c[F.BASE_COMMAND])
+    split, total = M.first_walking_frame(c[F.BASE_COMMAND]), len(c[F.BASE_COMMAND])
     out = {}
-    for name, part in (("reach", slice(0, split)), ("traverse", slice(split, None))):
+    for name, part in (("reach", slice(0, split)), ("traverse", slice(split, total))):
         sub = {k: v[part] for k, v in c.items()}
         n = len(sub[F.BASE_COMMAND])
-        if n > 1:
-            out[name] = {**_episode_sums(sub, computable), "frames": n, "fell": rec["fell"] and name == "traverse"}
+        if n > 1:  # the fall, if any, belongs to the segment the episode ended in
+            out[name] = {**_episode_sums(sub), "frames": n, "fell": rec["fell"] and part.stop == total}
     out["finished"] = finished
     return out
 
@@ -114,8 +111,8 @@ def mixed_markdown(records: list[dict], labels: dict[str, str]) -> str:
               "| traverse E_yaw (rad/s) | traverse E_eep (m) | traverse E_eeo (rad) | traverse r_c (%) |"]  # fmt: skip
     lines += ["|" + " --- |" * 11]
     for driver, segs in sorted(by.items()):
-        reach = pool([s["reach"] for s in segs if "reach" in s])
-        walk = pool([s["traverse"] for s in segs if "traverse" in s])
+        reach = M.pool([s["reach"] for s in segs if "reach" in s])
+        walk = M.pool([s["traverse"] for s in segs if "traverse" in s])
         success = float(np.mean([s["finished"] for s in segs]))
         cells = [
             _fmt(v)
@@ -157,29 +154,24 @@ def reach_records(paths: list[str | Path]) -> dict[tuple[str, str, str], dict[st
     return {k: {c: np.concatenate([p[c] for p in parts]) for c in reach_tests.SCHEMA.names} for k, parts in groups.items()}
 
 
-def _episode_sums(c: dict[str, np.ndarray], computable: list[str]) -> dict:
-    out: dict = {}
-    if "E_v" in computable or "E_eep" in computable:
-        base, vel = c.get(F.BASE_POSE), c.get(F.BASE_VEL)
-        ee, goal = c.get(F.EE_POSE), c.get(F.EE_GOAL_WORLD)
-        if "E_v" in computable:
-            heading, yaw_rate = M.heading_velocities(base[:, 3:], vel[:, :3], vel[:, 3:])
-            cmd = c[F.BASE_COMMAND]
-            out["sum_E_v"] = float(np.hypot(heading[:, 0] - cmd[:, 0], heading[:, 1]).sum())
-            out["sum_E_yaw"] = float(np.abs(yaw_rate - cmd[:, 1]).sum())
-        if "E_eep" in computable:
-            out["sum_E_eep"] = float(np.linalg.norm(ee[:, :3] - goal[:, :3], axis=1).sum())
-            out["sum_E_eeo"] = float(M.geodesic_angles(ee[:, 3:], goal[:, 3:]).sum())
-    if "r_c" in computable:
-        n = len(c[F.FOOT_POS])
-        feet = c[F.FOOT_POS].reshape(n, 4, 3)
-        vel = np.diff(feet, axis=0) * F.FPS
-        force = c[F.CONTACT_FORCE].reshape(n, 4, 3)[1:]
-        out["contacts_unexpected"], out["contacts_total"] = M.contact_phases(force, vel)
-    if "pitch_range" in computable:
-        out["pitch"] = base_pitch(c[F.BASE_POSE][:, 3:])  # kept for the pitch plot
-        out["pitch_range"] = M.pitch_range(out["pitch"])
-    return out
+# the dataset features episode_sums reads as each of its inputs: (feature, columns)
+_SUM_INPUTS = {
+    "base_quat": (F.BASE_POSE, slice(3, 7)),
+    "lin_vel": (F.BASE_VEL, slice(0, 3)),
+    "ang_vel": (F.BASE_VEL, slice(3, 6)),
+    "command": (F.BASE_COMMAND, slice(None)),
+    "ee_pos": (F.EE_POSE, slice(0, 3)),
+    "ee_quat": (F.EE_POSE, slice(3, 7)),
+    "goal_pos": (F.EE_GOAL_WORLD, slice(0, 3)),
+    "goal_quat": (F.EE_GOAL_WORLD, slice(3, 7)),
+    "foot_pos": (F.FOOT_POS, slice(None)),
+    "foot_force": (F.CONTACT_FORCE, slice(None)),
+}
+
+
+def _episode_sums(c: dict[str, np.ndarray]) -> dict:
+    """``metrics.episode_sums`` of one episode's columns (those read: the computable metrics')."""
+    return M.episode_sums({k: c[feature][:, cols] for k, (feature, cols) in _SUM_INPUTS.items() if feature in c}, F.FPS)
 
 
 def mcap_records(paths: list[str | Path]) -> tuple[list[dict], list[str]]:
@@ -211,27 +203,12 @@ def mcap_records(paths: list[str | Path]) -> tuple[list[dict], list[str]]:
         rec = {"dataset": str(path), "episode": meta["episode_index"], "frames": n, "driver": meta.get("driver", "unknown")}
         rec.update(terrain=meta.get("terrain", "unknown"), level=meta.get("level", -1), fell=bool(meta.get("fell", False)))
         rec["suite"] = suite_of(meta)
-        rec.update({f"sum_{m}": float(col(m).sum()) for m in FRAME_METRICS})
+        rec.update({f"sum_{m}": float(col(m).sum()) for m in M.FRAME_METRICS})
         rec["contacts_unexpected"], rec["contacts_total"] = M.contact_phases(force[1:], np.diff(feet, axis=0) * F.FPS)
         rec["pitch"] = col("pitch")
         rec["pitch_range"] = M.pitch_range(rec["pitch"])
         records.append(rec)
     return records, []
-
-
-def pool(records: list[dict]) -> dict[str, float]:
-    """Metrics over a group of episodes: frame-pooled errors, phase-pooled r_c."""
-    out = {"episodes": len(records), "frames": sum(r["frames"] for r in records)}
-    out["success"] = M.success_rate(r["fell"] for r in records)
-    for m in FRAME_METRICS:
-        have = [r for r in records if f"sum_{m}" in r]
-        out[m] = sum(r[f"sum_{m}"] for r in have) / sum(r["frames"] for r in have) if have else float("nan")
-    have = [r for r in records if "contacts_total" in r]
-    total = sum(r["contacts_total"] for r in have)
-    out["r_c"] = 100.0 * sum(r["contacts_unexpected"] for r in have) / total if total else float("nan")
-    have = [r["pitch_range"] for r in records if "pitch_range" in r]
-    out["pitch_range"] = float(np.mean(have)) if have else float("nan")
-    return out
 
 
 def tables(records: list[dict]) -> dict:
@@ -241,10 +218,10 @@ def tables(records: list[dict]) -> dict:
         by[r["driver"]][r["terrain"]][r["level"]].append(r)
     out = {}
     for driver, terrains in by.items():
-        cells = {t: {lv: pool(rs) for lv, rs in sorted(levels.items())} for t, levels in terrains.items()}
+        cells = {t: {lv: M.pool(rs) for lv, rs in sorted(levels.items())} for t, levels in terrains.items()}
         l_ter = {t: M.terrain_level({lv: (m["success"], m["E_v"]) for lv, m in c.items()}) for t, c in cells.items()}
         every = [r for r in records if r["driver"] == driver]
-        out[driver] = {"all": pool(every), "cells": cells, "l_ter": l_ter}
+        out[driver] = {"all": M.pool(every), "cells": cells, "l_ter": l_ter}
     return out
 
 
@@ -452,7 +429,7 @@ def plots(result: dict, out: Path) -> list[Path]:
     plt.close(fig)
 
     fig, ax = plt.subplots(1, 4, figsize=(13, 3))
-    for i, m in enumerate(FRAME_METRICS):
+    for i, m in enumerate(M.FRAME_METRICS):
         for driver, d in sorted(result.items()):
             vals = [c[m] for levels in d["cells"].values() for c in levels.values() if not np.isnan(c[m])]
             ax[i].hist(vals, bins=15, alpha=0.5, label=driver)

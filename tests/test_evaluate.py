@@ -33,7 +33,9 @@ def test_eval_writes_the_papers_metrics(tmp_path):
     standing = cols["mode"] == "standing"
     assert reach_tests.workspace(cols, standing) == result["V_w_s"]
     assert np.all(cols["pos_error"] > 1e-6)  # the error of the last frame is to the test's own goal
-    # the episodes are logged: tawbc-report finds the same success, l_ter and V_w from the files alone
+    # the episodes are logged: tawbc-report finds the same numbers, l_ter and V_w from the files alone
+    # (the frames logged are those the metrics read; the dataset stores them as float32, which moves
+    # the geodesic angles of small EE errors by a few 1e-6 rad)
     from tawbc_data.report import episode_records, method_rows, reach_records, tables
 
     records, problems = episode_records([out])
@@ -41,8 +43,9 @@ def test_eval_writes_the_papers_metrics(tmp_path):
     t = tables(records)["wbc"]
     assert t["l_ter"]["flat"] == result["l_ter"]["flat"]
     for level in ("0", "1"):
-        assert t["cells"]["flat"][int(level)]["success"] == result["cells"]["flat"][level]["success"]
-        assert t["cells"]["flat"][int(level)]["E_eep"] == pytest.approx(result["cells"]["flat"][level]["E_eep"], rel=0.1)
+        live, logged = result["cells"]["flat"][level], t["cells"]["flat"][int(level)]
+        for key in ("success", "E_v", "E_yaw", "E_eep", "E_eeo", "r_c", "pitch_range"):
+            assert logged[key] == pytest.approx(live[key], rel=1e-5, abs=1e-5), (level, key)
     row = method_rows(records, reach_records([out]), "simple")["wbc"]
     assert row["V_w_s"] == result["V_w_s"]["volume"] and row["V_w_w"] == result["V_w_w"]["volume"]
     assert main(["--policy", "wbc", "--terrain", "flat", "--levels", "0", "--episodes", "1", "--log", "--out", str(out)]) == 2
@@ -91,8 +94,10 @@ def test_the_mixed_course_reaches_then_crosses_every_terrain_type(tmp_path):
         line for line in (tmp_path / "rep" / "report.md").read_text().splitlines() if line.startswith("| PL+IK | loco | 1 |")
     )
     cells = [c.strip() for c in row.split("|")[1:-1]]
-    assert cells[3] == "1.00" and float(cells[4]) == pytest.approx(mc["reach"]["E_eep"], rel=0.05)
-    assert float(cells[6]) == pytest.approx(mc["traverse"]["E_v"], rel=0.05)
+    assert cells[3] == "1.00"  # the table rounds to three decimals
+    assert float(cells[4]) == pytest.approx(mc["reach"]["E_eep"], abs=5e-4)
+    assert float(cells[6]) == pytest.approx(mc["traverse"]["E_v"], abs=5e-4)
+    assert float(cells[10]) == pytest.approx(mc["traverse"]["r_c"], abs=5e-3)
 
 
 def test_markdown_names_the_falls_and_what_stops_l_ter():

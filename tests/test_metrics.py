@@ -9,21 +9,50 @@ from tawbc_data import metrics as M
 from tawbc_data.sim.rotations import mat_from_rpy, quat_from_mat
 
 
-def test_velocity_errors():
-    vel = np.array([[0.5, 0.0], [0.4, 0.3], [0.0, 0.0]])
+def _yawed(yaw: np.ndarray) -> np.ndarray:
+    return np.array([quat_from_mat(mat_from_rpy(0.0, 0.0, a)) for a in yaw])
+
+
+def test_velocity_errors_are_in_the_heading_frame():
+    yaw = np.array([0.1, 2.0, -0.3])
+    heading = np.array([[0.5, 0.0], [0.4, 0.3], [0.0, 0.0]])  # (forward, left) of the base's heading
+    c, s = np.cos(yaw), np.sin(yaw)
+    world = np.stack([c * heading[:, 0] - s * heading[:, 1], s * heading[:, 0] + c * heading[:, 1], np.full(3, 0.2)], 1)
+    yaw_rate = np.array([0.1, 0.2, -0.3])
+    ang_vel = np.stack([np.full(3, 0.4), np.zeros(3), yaw_rate], 1)  # base frame; roll rate is not yaw
     cmd = np.array([[0.5, 0.1], [0.4, 0.0], [-0.2, 0.0]])
-    yaw = np.array([0.1, 0.2, -0.3])
-    e_v, e_yaw = M.velocity_errors(vel, yaw, cmd)
-    assert e_v == pytest.approx((0.0 + 0.3 + 0.2) / 3)
-    assert e_yaw == pytest.approx((0.0 + 0.2 + 0.3) / 3)
+    e_v, e_yaw = M.velocity_errors(_yawed(yaw), world, ang_vel, cmd)
+    assert e_v == pytest.approx([0.0, 0.3, 0.2])
+    assert e_yaw == pytest.approx([0.0, 0.2, 0.3])
 
 
 def test_ee_errors_use_distance_and_geodesic_angle():
     goal_q = np.array([quat_from_mat(np.eye(3))] * 2)
     ee_q = np.array([quat_from_mat(mat_from_rpy(0.3, 0, 0)), -quat_from_mat(mat_from_rpy(0, 0, -0.5))])  # sign-free
     e_p, e_o = M.ee_errors(np.array([[0.0, 0.0, 0.1], [0.3, 0.4, 0.0]]), ee_q, np.zeros((2, 3)), goal_q)
-    assert e_p == pytest.approx((0.1 + 0.5) / 2)
-    assert e_o == pytest.approx((0.3 + 0.5) / 2)
+    assert e_p == pytest.approx([0.1, 0.5])
+    assert e_o == pytest.approx([0.3, 0.5])
+
+
+def test_pooled_metrics_weight_frames_and_contact_phases_not_episodes():
+    def episode(n: int, speed: float, pitch: float, slip_at: int | None) -> dict:
+        feet = np.zeros((n, 4, 3))
+        if slip_at is not None:  # FL slides 0.01 m per frame (0.5 m/s) for three frames
+            feet[slip_at:, 0, 0] = 0.01 * np.minimum(np.arange(n - slip_at) + 1, 3)
+        frames = {
+            "base_quat": np.array([quat_from_mat(mat_from_rpy(0.0, pitch if t == n - 1 else 0.0, 0.0)) for t in range(n)]),
+            "lin_vel": np.tile([speed, 0.0, 0.0], (n, 1)), "ang_vel": np.zeros((n, 3)), "command": np.zeros((n, 2)),
+            "ee_pos": np.zeros((n, 3)), "ee_quat": _yawed(np.zeros(n)), "goal_pos": np.tile([0.0, 0.0, 0.1], (n, 1)),
+            "goal_quat": _yawed(np.zeros(n)), "foot_pos": feet, "foot_force": np.tile([0.0, 0.0, 100.0], (n, 4, 1)),
+        }  # fmt: skip
+        return {**M.episode_sums(frames, fps=50.0), "frames": n, "fell": slip_at is not None}
+
+    p = M.pool([episode(10, 0.2, 0.1, None), episode(30, 0.6, 0.3, slip_at=5)])
+    assert p["E_v"] == pytest.approx((10 * 0.2 + 30 * 0.6) / 40)
+    assert p["E_eep"] == pytest.approx(0.1) and p["E_eeo"] == pytest.approx(0.0)
+    assert p["r_c"] == pytest.approx(100 * 1 / 8)  # one slipping phase of the eight (four feet, two episodes)
+    assert p["pitch_range"] == pytest.approx((0.1 + 0.3) / 2) and p["success"] == 0.5
+    assert np.isnan(M.pool([{"frames": 3, "fell": False, "sum_E_v": 0.3}])["r_c"])  # no contact inputs: not computed
 
 
 def test_hull_volume_of_known_shapes():
@@ -66,8 +95,7 @@ def test_contact_rate_of_a_scripted_contact_sequence():
     vel[5, 3] = [0.5, 0.0, 0.0]
     vel[8:10, 3] = [0.2, 0.0, 0.0]
     assert M.contact_phases(force, vel) == (2, 6)
-    assert M.contact_rate(force, vel) == pytest.approx(100 * 2 / 6)
-    assert M.contact_rate(np.zeros((5, 4, 3)), np.zeros((5, 4, 3))) == 0.0
+    assert M.contact_phases(np.zeros((5, 4, 3)), np.zeros((5, 4, 3))) == (0, 0)
 
 
 def test_success_pitch_and_terrain_level():

@@ -11,7 +11,7 @@ from tawbc_data import metrics as M
 from tawbc_data.dataset import DatasetWriter, load
 from tawbc_data.dataset import features as F
 from tawbc_data.dataset.episode import WRITER_COLUMNS
-from tawbc_data.report import main, pool, tables
+from tawbc_data.report import main, tables
 
 
 def test_report_numbers_equal_direct_computation(small_dataset, tmp_path):
@@ -59,15 +59,6 @@ def test_a_missing_feature_is_named_and_the_other_metrics_still_computed(small_d
 def test_no_dataset_is_one_clear_error(tmp_path, capsys):
     assert main([str(tmp_path), "--out", str(tmp_path / "rep")]) == 1
     assert "holds no dataset" in capsys.readouterr().err
-
-
-def test_pool_weights_frames_not_episodes():
-    a = {"frames": 10, "fell": False, "sum_E_v": 1.0}
-    b = {"frames": 30, "fell": True, "sum_E_v": 9.0}
-    p = pool([a, b])
-    assert p["E_v"] == pytest.approx(10.0 / 40)
-    assert p["success"] == pytest.approx(0.5)
-    assert np.isnan(p["r_c"])
 
 
 def test_mcap_logs_give_the_same_numbers_as_the_dataset(tmp_path):

@@ -29,7 +29,7 @@ from tawbc_data import metrics
 from tawbc_data.dataset import features as F
 from tawbc_data.sim import robot as R
 from tawbc_data.sim.replay import RobotShapes, course_from_meta
-from tawbc_data.sim.rotations import mat_from_quat, quat_xyzw, rpy_from_mat, yaw_from_quat
+from tawbc_data.sim.rotations import quat_xyzw, yaw_from_quat
 from tawbc_data.sim.sensing import extero_points
 
 MCAP_DIR = "mcap"
@@ -50,11 +50,6 @@ METRICS_SCHEMA = {
 
 EPISODE_METADATA = "tawbc.episode"  # MCAP metadata record: which policy drove where, and whether it fell
 EPISODE_KEYS = ("driver", "terrain", "level", "fell", "seed")
-
-
-def base_pitch(quat_wxyz: np.ndarray) -> np.ndarray:
-    """Base pitch (rad) of (T, 4) wxyz quaternions, as the metrics read it."""
-    return np.array([rpy_from_mat(mat_from_quat(q))[1] for q in np.asarray(quat_wxyz, dtype=np.float64)])
 
 
 def mcap_path(dataset_root: Path, episode_index: int) -> Path:
@@ -119,7 +114,7 @@ def _log_episode(ctx, c: dict[str, np.ndarray], episode_meta: dict, foot_centric
     )
     force_vec = c[F.CONTACT_FORCE].reshape(n, 4, 3)
     forces = np.linalg.norm(force_vec, axis=2)
-    pitch = base_pitch(base[:, 3:])
+    pitch = metrics.base_pitch(base[:, 3:])
 
     scene_terrain = ch.SceneUpdateChannel("/scene/terrain", context=ctx)
     scene_robot = ch.SceneUpdateChannel("/scene/robot", context=ctx)
