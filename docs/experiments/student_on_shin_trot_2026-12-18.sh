@@ -6,6 +6,8 @@
 # (dagger_hard_more_2026-12-17.sh, which also runs issue 5's 40-episode cells at seed 1,600,000, pi_s's
 # quasi-level protocol and the standing workspace), then the mixed course (20 episodes, seed 1,500,000, level 4)
 # for the student and both experts. From the repository root; alone on the 2 cores about 35 + 25 + 25 + 8 minutes.
+# The fresh-seed check of RESULTS ran afterwards: tawbc-eval --policy E/hard/ta-wbc/rounds/round_006 --terrain
+# stairs_down (and steps) --levels 0-9 --episodes 40 --targets-per-episode 4 --seed 1700000.
 # Usage: E=runs/s23 docs/experiments/student_on_shin_trot_2026-12-18.sh
 set -euo pipefail
 B=${B:-.venv/bin}
