@@ -151,3 +151,21 @@ def test_a_damaged_reach_log_is_one_error_naming_it(tmp_path, capsys):
     (tmp_path / "ev" / reach_tests.FILE_NAME).write_bytes(b"PAR1 not really")
     assert main([str(tmp_path / "ev"), "--out", str(tmp_path / "rep")]) == 1
     assert f"{tmp_path / 'ev' / reach_tests.FILE_NAME}: not a readable reach-test log" in capsys.readouterr().err
+
+
+def test_a_mixed_course_fall_counts_in_the_segment_it_ended():
+    from tawbc_data.report import _mixed_segments
+
+    def columns(n: int, walk_from: int | None) -> dict[str, np.ndarray]:
+        command = np.zeros((n, 2))
+        if walk_from is not None:
+            command[walk_from:, 0] = 0.5
+        still = np.tile([0.0, 0.0, 0.5, 1.0, 0.0, 0.0, 0.0], (n, 1))
+        return {F.BASE_COMMAND: command, F.BASE_POSE: still, F.BASE_VEL: np.zeros((n, 6))}
+
+    fell_reaching = _mixed_segments(columns(40, None), {"fell": True}, finished=False)
+    assert fell_reaching["reach"]["fell"] and "traverse" not in fell_reaching
+    fell_walking = _mixed_segments(columns(40, 25), {"fell": True}, finished=False)
+    assert not fell_walking["reach"]["fell"] and fell_walking["traverse"]["fell"]
+    assert fell_walking["reach"]["frames"] == 25 and fell_walking["traverse"]["frames"] == 15
+    assert fell_walking["traverse"]["sum_E_v"] == pytest.approx(15 * 0.5)  # standing still against 0.5 m/s
