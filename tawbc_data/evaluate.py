@@ -111,10 +111,6 @@ class EpisodeLog:
         self.foot_force.append(info["contact_forces"])
         self.foot_pos.append(info["foot_pos"])
 
-    @property
-    def pitch(self) -> np.ndarray:
-        return M.base_pitch(self.base_quat)
-
     def sums(self) -> dict:
         """``metrics.episode_sums`` of this episode, with its frame count and fall."""
         inputs = {k: getattr(self, k) for keys in M.EPISODE_INPUTS.values() for k in keys}

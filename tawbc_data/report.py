@@ -204,7 +204,7 @@ def mcap_records(paths: list[str | Path]) -> tuple[list[dict], list[str]]:
         rec.update(terrain=meta.get("terrain", "unknown"), level=meta.get("level", -1), fell=bool(meta.get("fell", False)))
         rec["suite"] = suite_of(meta)
         rec.update({f"sum_{m}": float(col(m).sum()) for m in M.FRAME_METRICS})
-        rec["contacts_unexpected"], rec["contacts_total"] = M.contact_phases(force[1:], np.diff(feet, axis=0) * F.FPS)
+        rec.update(M.episode_sums({"foot_pos": feet, "foot_force": force}, F.FPS))  # the contact phases
         rec["pitch"] = col("pitch")
         rec["pitch_range"] = M.pitch_range(rec["pitch"])
         records.append(rec)
