@@ -20,7 +20,6 @@ from tawbc_data.collect import parse_levels, parse_terrain
 from tawbc_data.dataset import DatasetError
 from tawbc_data.dataset.meta import atomic_write_json
 from tawbc_data.sim.commands import GOAL_MODES
-from tawbc_data.sim.terrain import TERRAIN_TYPES
 
 DAGGER_DIR = "dagger"
 
@@ -89,6 +88,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--workers", type=int, default=1, help="local processes for DAgger rollouts")
     p.add_argument("--ray", nargs="?", const="", default=None, metavar="ADDRESS", help="DAgger rollouts on Ray")
     p.add_argument("--eval-episodes", type=int, default=2, help="held-out episodes per terrain type and level, each round")
+    p.add_argument(
+        "--eval-terrain",
+        default="mix",
+        help="terrain of each round's held-out evaluation, which picks the best round: 'mix' (all six types, the "
+        "default), a type, or types joined by commas, e.g. the hard terrain the rounds should be judged on",
+    )
     p.add_argument("--eval-levels", default="0-4", help="levels of the held-out evaluation (A-B)")
     p.add_argument("--eval-seconds", type=float, default=10.0)
     p.add_argument("--eval-seed", type=int, default=900_000, help="first held-out seed (keep apart from collection seeds)")
@@ -119,10 +124,11 @@ def main(argv: list[str] | None = None) -> int:
                 raise ValueError(f"--{name.replace('_', '-')} {getattr(args, name)} is out of range; allowed: >= 0")
         if not 0 <= args.beta <= 1 or not 0 <= args.beta_decay <= 1:
             raise ValueError("--beta and --beta-decay must lie in [0, 1]")
-        try:
-            parse_terrain(args.dagger_terrain)
-        except ValueError as err:
-            raise ValueError(f"--dagger-terrain: {err}") from None
+        for flag in ("--dagger-terrain", "--eval-terrain"):
+            try:
+                parse_terrain(getattr(args, flag[2:].replace("-", "_")))
+            except ValueError as err:
+                raise ValueError(f"{flag}: {err}") from None
         args.dagger_levels = parse_levels(args.dagger_levels, "--dagger-levels")
     except ValueError as err:
         print(f"tawbc-distill: error: {err}", file=sys.stderr)
@@ -149,9 +155,8 @@ def run_distill(args, student_cfg: StudentConfig, train_cfg: TrainConfig, eval_l
     def evaluate(r: int) -> dict:
         if args.eval_episodes == 0:
             return {}
-        ev = evaluate_student(
-            run.round_dir(r), list(TERRAIN_TYPES), eval_levels, args.eval_episodes, args.eval_seed, args.eval_seconds
-        )
+        terrains = list(parse_terrain(args.eval_terrain))
+        ev = evaluate_student(run.round_dir(r), terrains, eval_levels, args.eval_episodes, args.eval_seed, args.eval_seconds)
         lo, hi = ev["success_ci95"]
         log(
             f"round {r} held-out: success {ev['success']:.2f} (95 % interval {lo:.2f}-{hi:.2f}, {ev['episodes']:.0f} episodes)  "

@@ -242,10 +242,12 @@ def test_offline_then_dagger_run_resumes_and_is_a_policy_everywhere(small_datase
     old = json.loads((out / "run.json").read_text())
     del old["training"]["actor_latent"]
     (out / "run.json").write_text(json.dumps(old))
-    # round 2 on one terrain type and level (DAgger where the student falls)
-    assert distill_main([*common, "--dagger-rounds", "2", "--resume", "--dagger-terrain", "steps", "--dagger-levels", "3"]) == 0
+    # round 2 on one terrain type and level (DAgger where the student falls), judged on two types
+    hard = ["--dagger-terrain", "steps", "--dagger-levels", "3", "--eval-terrain", "stairs_up,steps"]
+    assert distill_main([*common, "--dagger-rounds", "2", "--resume", *hard]) == 0
     run = json.loads((out / "run.json").read_text())
     assert [r["round"] for r in run["rounds"]] == [0, 1, 2]
+    assert [r["eval"]["episodes"] for r in run["rounds"]] == [6, 6, 2]  # six types, then two, at level 0
     assert (out / "rounds" / "round_000" / "model.safetensors").read_bytes() == first  # finished rounds untouched
     best = max(run["rounds"], key=lambda r: (r["score"], r["round"]))
     assert run["best_round"] == best["round"]
@@ -342,6 +344,7 @@ BAD_OPTIONS = [
     ("--threads", "threads 0 is out of range"),
     ("--epochs", "epochs 0 is out of range"),
     ("--dagger-terrain", "--dagger-terrain: terrain '0' is unknown"),
+    ("--eval-terrain", "--eval-terrain: terrain '0' is unknown"),
 ]
 
 
