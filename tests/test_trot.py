@@ -5,7 +5,15 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from tawbc_data.experts.trot import _ORDERED_SHIFTS, SHIN_PROBES, BodyPosture, Trot, TrotParams, _off_edges_kernel
+from tawbc_data.experts.trot import (
+    _ORDERED_SHIFTS,
+    SHIN_PROBES,
+    BodyPosture,
+    Trot,
+    TrotParams,
+    _off_edges_kernel,
+    step_residual,
+)
 from tawbc_data.sim import robot as R
 from tawbc_data.sim.commands import BaseCommand
 from tawbc_data.sim.env import B2Z1Env, EnvConfig
@@ -13,7 +21,7 @@ from tawbc_data.sim.leg_kinematics import foot_positions
 from tawbc_data.sim.mjcf import CONTROL_DT
 from tawbc_data.sim.observation import PROPRIO_SLICES
 from tawbc_data.sim.rotations import rpy_from_mat
-from tawbc_data.sim.terrain import STAIR_TREAD, Course, CourseSpec
+from tawbc_data.sim.terrain import FLAT_NOISE_MAX, STAIR_TREAD, Course, CourseSpec, stair_riser
 
 
 def _walk(terrain, level, command, seed, seconds=5.0, blind=False, params=TrotParams(), lateral=None):
@@ -334,3 +342,44 @@ def test_climbing_a_flight_the_base_pitches_further_with_it():
         with_climb = _climb_pitch(TrotParams(), seed)
         without = _climb_pitch(TrotParams(climb_pitch=0.0), seed)
         assert with_climb < without - 0.04, (seed, with_climb, without)
+
+
+def test_the_step_residual_is_near_zero_on_planes_and_flags_most_poses_on_a_flight():
+    """The plane fitted under the body misses quasi-level noise by under 2 cm and a slope's face
+    not at all; on a level-6 flight (0.158 m risers) it misses by more than the cap's threshold
+    at most poses (square-on, where the grid's rows fall evenly on the treads, by less), and
+    never by a whole riser."""
+    rng = np.random.default_rng(0)
+    flat = Course(CourseSpec.tile("flat", 9, seed=0))
+    for x, y, yaw in rng.uniform([-3, -3, -np.pi], [3, 3, np.pi], (20, 3)):
+        assert step_residual(np.array([x, y, 0.5]), yaw, flat.kernel_args) < FLAT_NOISE_MAX
+    slope = Course(CourseSpec.tile("slope_down", 9, seed=0))
+    for x in (1.8, 2.5, 3.0):  # on the +x face, clear of the pyramid's ridges
+        assert step_residual(np.array([x, 0.0, 0.5]), 0.3, slope.kernel_args) < 1e-9
+    stairs = Course(CourseSpec.tile("stairs_up", 6, seed=0))
+    poses = rng.uniform([1.5, -3.0, -np.pi], [3.5, 3.0, np.pi], (200, 3))
+    poses = poses[np.abs(poses[:, 1]) < poses[:, 0] - 0.5]  # on the +x flight, clear of its corners
+    misses = np.array([step_residual(np.array([x, y, 0.5]), yaw, stairs.kernel_args) for x, y, yaw in poses])
+    assert np.mean(misses > TrotParams().step_residual) > 0.7 and misses.max() < stair_riser(6), misses
+
+
+def _targets(terrain, level, yaw_rate, params=TrotParams(), spawn=(2.5, 0.3, 0.5)):
+    env = B2Z1Env(EnvConfig(terrain=terrain, level=level, domain_randomization=False))
+    obs, info = env.reset(seed=0, options={"spawn": spawn})
+    q = obs["proprio"][PROPRIO_SLICES["q"]][:12].astype(np.float64)
+    return Trot(env.course, params).targets(info, np.array([0.3, yaw_rate]), 0.01, BodyPosture(), q)
+
+
+def test_over_stepped_ground_the_trot_turns_no_faster_than_the_cap():
+    """On a level-6 flight, at a pose where the plane under the body misses by more than the
+    threshold, a 0.6 rad/s turn command is walked as the cap's 0.3 (every fall traced on the
+    high stairs came in a turn, most of 0.4 rad/s or more); a turn the other way is capped at
+    -0.3; on flat ground, and with the cap off, the command stands."""
+    stairs = Course(CourseSpec.tile("stairs_up", 6, seed=0))
+    assert step_residual(np.array([2.5, 0.3, 0.5]), 0.5, stairs.kernel_args) > TrotParams().step_residual
+    cap = TrotParams().step_turn_cap
+    np.testing.assert_allclose(_targets("stairs_up", 6, 0.6), _targets("stairs_up", 6, cap))
+    np.testing.assert_allclose(_targets("stairs_up", 6, -0.6), _targets("stairs_up", 6, -cap))
+    off = TrotParams(step_turn_cap=0.0)
+    assert np.abs(_targets("stairs_up", 6, 0.6, off) - _targets("stairs_up", 6, cap, off)).max() > 0.005
+    assert np.abs(_targets("flat", 5, 0.6) - _targets("flat", 5, cap)).max() > 0.005

@@ -98,6 +98,8 @@ class TrotParams:
     lat_damping: float = 0.1  # s: taken off on top of that per m/s of lateral velocity (heading frame)
     climb_pitch: float = 0.3  # extra share of the ground's pitch the base follows where it rises ahead (0: off)
     shin_slope: float = 1.0  # footholds keep the ground behind them (the knees' side) below this rise per m (0: off)
+    step_turn_cap: float = 0.3  # rad/s: the most the trot turns over stepped ground (terrain known; 0: off)
+    step_residual: float = 0.06  # m: stepped ground: a plane fitted under the body misses a sample by more than this
 
 
 @dataclass
@@ -190,6 +192,7 @@ _TERRAIN_PITCH, _SAMPLES, _UNDER = _P["terrain_pitch"], _P["path_samples"], _P["
 _LATE_START, _PUSH_MU, _RAMP = _P["late_start"], _P["push_per_friction"], _P["stance_ramp"]
 _BEHIND_H, _BEHIND_P, _BEHIND_TAU = _P["behind_height"], _P["behind_pitch"], _P["behind_tau"]
 _LAT_DAMP, _SHIN, _CLIMB_P = _P["lat_damping"], _P["shin_slope"], _P["climb_pitch"]
+_TURN_CAP, _STEP_RES = _P["step_turn_cap"], _P["step_residual"]
 _ORDERED_SHIFTS = np.ascontiguousarray(EDGE_SHIFTS[EDGE_ORDER])
 _TOTAL_MASS = R.total_mass()
 
@@ -207,6 +210,31 @@ def _height1(x, y, course_args):
     return out[0]
 
 
+_GRID_ALONG, _GRID_ACROSS = np.meshgrid(np.linspace(-0.45, 0.45, 7), np.linspace(-0.3, 0.3, 5), indexing="ij")
+STEP_GRID = np.stack([_GRID_ALONG.ravel(), _GRID_ACROSS.ravel()], axis=1)  # heading frame, under the body
+
+
+@numba.njit(cache=True)
+def step_residual(base_pos, yaw, course_args):
+    """The largest miss (m) of a plane fitted by least squares to the ground under the body
+    (``STEP_GRID``): about half a riser on stairs, 0 on a plane or a slope."""
+    n = STEP_GRID.shape[0]
+    c, s = np.cos(yaw), np.sin(yaw)
+    xs, ys, hs = np.empty(n), np.empty(n), np.empty(n)
+    for j in range(n):
+        xs[j] = base_pos[0] + c * STEP_GRID[j, 0] - s * STEP_GRID[j, 1]
+        ys[j] = base_pos[1] + s * STEP_GRID[j, 0] + c * STEP_GRID[j, 1]
+    course_height_kernel(xs, ys, hs, *course_args)
+    a = np.empty((n, 3))
+    for j in range(n):
+        a[j, 0], a[j, 1], a[j, 2] = 1.0, STEP_GRID[j, 0], STEP_GRID[j, 1]
+    coef = np.linalg.solve(a.T @ a, a.T @ hs)
+    worst = 0.0
+    for j in range(n):
+        worst = max(worst, abs(hs[j] - coef[0] - coef[1] * STEP_GRID[j, 0] - coef[2] * STEP_GRID[j, 1]))
+    return worst
+
+
 @numba.njit(cache=True)
 def _trot_step(base_pos, base_quat, vel_w, ang_vel_b, feet_w, contact, payload, friction, command, gait_on, phase, posture,
                q_leg, p, perceptive, course_args, ref, liftoff, touchdown, was_stance, started, foothold, landed,
@@ -214,6 +242,9 @@ def _trot_step(base_pos, base_quat, vel_w, ang_vel_b, feet_w, contact, payload, 
     base_rot = mat_from_quat(base_quat)
     yaw = np.arctan2(base_rot[1, 0], base_rot[0, 0])
     standing = not gait_on
+    if perceptive and p[_TURN_CAP] > 0 and step_residual(base_pos, yaw, course_args) > p[_STEP_RES]:
+        command = command.copy()  # turning over stepped ground: every fall traced on high stairs came in a turn
+        command[1] = min(max(command[1], -p[_TURN_CAP]), p[_TURN_CAP])
     foot_phase = np.empty(4)
     for k in range(4):
         foot_phase[k] = (phase + FOOT_PHASE_OFFSETS[k]) % 1.0
