@@ -212,12 +212,15 @@ def _height1(x, y, course_args):
 
 _GRID_ALONG, _GRID_ACROSS = np.meshgrid(np.linspace(-0.45, 0.45, 7), np.linspace(-0.3, 0.3, 5), indexing="ij")
 STEP_GRID = np.stack([_GRID_ALONG.ravel(), _GRID_ACROSS.ravel()], axis=1)  # heading frame, under the body
+# the least-squares plane through heights on the fixed grid is one matrix product with its pseudo-inverse
+_STEP_DESIGN = np.column_stack([np.ones(len(STEP_GRID)), STEP_GRID])
+_STEP_PINV = np.ascontiguousarray(np.linalg.pinv(_STEP_DESIGN))
 
 
 @numba.njit(cache=True)
 def step_residual(base_pos, yaw, course_args):
     """The largest miss (m) of a plane fitted by least squares to the ground under the body
-    (``STEP_GRID``): about half a riser on stairs, 0 on a plane or a slope."""
+    (``STEP_GRID``): 0 on a plane or a slope's face, 4-14 cm on a level-6 flight."""
     n = STEP_GRID.shape[0]
     c, s = np.cos(yaw), np.sin(yaw)
     xs, ys, hs = np.empty(n), np.empty(n), np.empty(n)
@@ -225,10 +228,7 @@ def step_residual(base_pos, yaw, course_args):
         xs[j] = base_pos[0] + c * STEP_GRID[j, 0] - s * STEP_GRID[j, 1]
         ys[j] = base_pos[1] + s * STEP_GRID[j, 0] + c * STEP_GRID[j, 1]
     course_height_kernel(xs, ys, hs, *course_args)
-    a = np.empty((n, 3))
-    for j in range(n):
-        a[j, 0], a[j, 1], a[j, 2] = 1.0, STEP_GRID[j, 0], STEP_GRID[j, 1]
-    coef = np.linalg.solve(a.T @ a, a.T @ hs)
+    coef = _STEP_PINV @ hs
     worst = 0.0
     for j in range(n):
         worst = max(worst, abs(hs[j] - coef[0] - coef[1] * STEP_GRID[j, 0] - coef[2] * STEP_GRID[j, 1]))
@@ -242,9 +242,10 @@ def _trot_step(base_pos, base_quat, vel_w, ang_vel_b, feet_w, contact, payload, 
     base_rot = mat_from_quat(base_quat)
     yaw = np.arctan2(base_rot[1, 0], base_rot[0, 0])
     standing = not gait_on
-    if perceptive and p[_TURN_CAP] > 0 and step_residual(base_pos, yaw, course_args) > p[_STEP_RES]:
+    cap = p[_TURN_CAP]
+    if perceptive and 0 < cap < abs(command[1]) and step_residual(base_pos, yaw, course_args) > p[_STEP_RES]:
         command = command.copy()  # turning over stepped ground: every fall traced on high stairs came in a turn
-        command[1] = min(max(command[1], -p[_TURN_CAP]), p[_TURN_CAP])
+        command[1] = min(max(command[1], -cap), cap)
     foot_phase = np.empty(4)
     for k in range(4):
         foot_phase[k] = (phase + FOOT_PHASE_OFFSETS[k]) % 1.0
