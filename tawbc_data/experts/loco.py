@@ -3,7 +3,8 @@
 The arm is not theirs: the env's DLS IK follows the EE command (for pi_l, the FK of random
 arm configurations: ``goal_sampling="arm_config"``). ``loco`` knows the terrain (the exact
 height query stands in for the elevation map): swing apexes clear it, footholds keep off
-edges, the base pitches with the ground, turns are capped over stepped ground. ``blind-loco`` assumes flat ground at its feet.
+edges, the base pitches with the ground, turns are capped over stepped ground. ``blind-loco``
+assumes flat ground at its feet.
 """
 
 from __future__ import annotations

@@ -220,7 +220,7 @@ _STEP_PINV = np.ascontiguousarray(np.linalg.pinv(_STEP_DESIGN))
 @numba.njit(cache=True)
 def step_residual(base_pos, yaw, course_args):
     """The largest miss (m) of a plane fitted by least squares to the ground under the body
-    (``STEP_GRID``): 0 on a plane or a slope's face, 4-14 cm on a level-6 flight."""
+    (``STEP_GRID``): 0 on a plane or a slope's face, 4.5-13 cm on a level-6 flight."""
     n = STEP_GRID.shape[0]
     c, s = np.cos(yaw), np.sin(yaw)
     xs, ys, hs = np.empty(n), np.empty(n), np.empty(n)
