@@ -12,6 +12,7 @@ from tawbc_data.experts.trot import (
     Trot,
     TrotParams,
     _off_edges_kernel,
+    ground_under_body,
     step_residual,
 )
 from tawbc_data.sim import robot as R
@@ -21,7 +22,7 @@ from tawbc_data.sim.leg_kinematics import foot_positions
 from tawbc_data.sim.mjcf import CONTROL_DT
 from tawbc_data.sim.observation import PROPRIO_SLICES
 from tawbc_data.sim.rotations import rpy_from_mat
-from tawbc_data.sim.terrain import FLAT_NOISE_MAX, STAIR_TREAD, Course, CourseSpec, stair_riser
+from tawbc_data.sim.terrain import FLAT_NOISE_MAX, STAIR_TREAD, Course, CourseSpec, slope_of, stair_riser
 
 
 def _walk(terrain, level, command, seed, seconds=5.0, blind=False, params=TrotParams(), lateral=None):
@@ -363,11 +364,25 @@ def test_the_step_residual_is_near_zero_on_planes_and_flags_most_poses_on_a_flig
     assert np.mean(misses > TrotParams().step_residual) > 0.7 and misses.max() < stair_riser(6), misses
 
 
-def _targets(terrain, level, yaw_rate, params=TrotParams(), spawn=(2.5, 0.3, 0.5)):
+def test_the_plane_under_the_body_recovers_a_slope_face_and_the_pitch_of_a_flight():
+    """On a slope's face the fitted plane is the face: its height under the base and its rise
+    along and across any heading; on a flight its rise along the flight is riser / tread."""
+    slope = Course(CourseSpec.tile("slope_down", 9, seed=0))
+    for x, yaw in ((1.8, 0.3), (2.5, -2.0), (3.0, 1.2)):  # on the +x face, which falls with x
+        plane, _ = ground_under_body(np.array([x, 0.0, 0.5]), yaw, slope.kernel_args)
+        rise = -slope_of(9)
+        expected = (slope.height(x, 0.0), rise * np.cos(yaw), -rise * np.sin(yaw))
+        np.testing.assert_allclose(plane, expected, atol=1e-9)
+    stairs = Course(CourseSpec.tile("stairs_down", 6, seed=0))
+    rises = [ground_under_body(np.array([x, 0.0, 0.5]), 0.0, stairs.kernel_args)[0][1] for x in np.linspace(2.0, 3.0, 11)]
+    assert abs(np.mean(rises) + stair_riser(6) / STAIR_TREAD) < 0.1 * stair_riser(6) / STAIR_TREAD, rises
+
+
+def _targets(terrain, level, yaw_rate, params=TrotParams(), spawn=(2.5, 0.3, 0.5), speed=0.3):
     env = B2Z1Env(EnvConfig(terrain=terrain, level=level, domain_randomization=False))
     obs, info = env.reset(seed=0, options={"spawn": spawn})
     q = obs["proprio"][PROPRIO_SLICES["q"]][:12].astype(np.float64)
-    return Trot(env.course, params).targets(info, np.array([0.3, yaw_rate]), 0.01, BodyPosture(), q)
+    return Trot(env.course, params).targets(info, np.array([speed, yaw_rate]), 0.01, BodyPosture(), q)
 
 
 def test_over_stepped_ground_the_trot_turns_no_faster_than_the_cap():
@@ -383,3 +398,30 @@ def test_over_stepped_ground_the_trot_turns_no_faster_than_the_cap():
     off = TrotParams(step_turn_cap=0.0)
     assert np.abs(_targets("stairs_up", 6, 0.6, off) - _targets("stairs_up", 6, cap, off)).max() > 0.005
     assert np.abs(_targets("flat", 5, 0.6) - _targets("flat", 5, cap)).max() > 0.005
+
+
+def test_the_map_share_of_the_ground_moves_the_perceptive_trot_only():
+    """``map_ground`` blends the terrain under the body into the ground plane the base follows:
+    on a flight the perceptive trot's targets change with it; the blind trot, which has no map,
+    ignores it."""
+    feet_only = TrotParams(map_ground=0.0)
+    assert np.abs(_targets("stairs_up", 6, 0.0) - _targets("stairs_up", 6, 0.0, feet_only)).max() > 0.005
+    env = B2Z1Env(EnvConfig(terrain="stairs_up", level=6, domain_randomization=False))
+    obs, info = env.reset(seed=0, options={"spawn": (2.5, 0.3, 0.5)})
+    q = obs["proprio"][PROPRIO_SLICES["q"]][:12].astype(np.float64)
+    blind = [Trot(None, p).targets(info, np.array([0.3, 0.0]), 0.01, BodyPosture(), q) for p in (TrotParams(), feet_only)]
+    np.testing.assert_array_equal(blind[0], blind[1])
+
+
+def test_the_push_is_smaller_except_where_the_command_climbs():
+    """The stance push is capped at ``push_per_friction`` x the friction (0.07 slid more feet on
+    the stairs), and at ``climb_push_per_friction`` where the commanded motion climbs the
+    ground under the body (less push there cost velocity tracking climbing): on a slope's face a
+    fast command's targets depend on the climbing cap walking uphill, forward or backward, and
+    not walking downhill."""
+    same = TrotParams(climb_push_per_friction=TrotParams().push_per_friction)
+    for yaw, speed, climbs in ((0.0, 0.8, True), (np.pi, -0.8, True), (np.pi, 0.8, False), (0.0, -0.8, False)):
+        spawn = (2.5, 0.0, yaw)  # on the +x face of a pit: the ground rises with x
+        default = _targets("slope_up", 9, 0.0, spawn=spawn, speed=speed)
+        gap = np.abs(default - _targets("slope_up", 9, 0.0, same, spawn, speed)).max()
+        assert (gap > 1e-3) == climbs, (yaw, speed, gap)

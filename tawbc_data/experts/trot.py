@@ -14,18 +14,22 @@ that it can label states another policy visited:
   arm, would jump the stance targets and throw the body off the ground;
 
 - ground: the plane through the four latest touchdown points (the feet's own map of the
-  ground); the desired base sits ``BodyPosture.height`` above it, pitched with it by
-  ``TrotParams.terrain_pitch`` on top of the posture's own pitch and roll, and by
-  ``climb_pitch`` more where the ground rises ahead (the rear feet kept their reach climbing
-  square-on); where the ground rises toward the rear (walking backward up a flight, forward
-  down one) the base also rises and pitches further nose down with that slope
-  (``behind_height``, ``behind_pitch``, low-passed): the knees bend backward, and the shins
-  met the step behind;
+  ground); with the terrain known, a share ``map_ground`` of its height and pitch comes
+  instead from a plane fitted to the terrain under the body, which moves with the body where
+  the feet's plane jumps by a riser at each touchdown on a flight; the desired base sits
+  ``BodyPosture.height`` above it, pitched with it by ``TrotParams.terrain_pitch`` on top of
+  the posture's own pitch and roll, and by ``climb_pitch`` more where the ground rises ahead
+  (the rear feet kept their reach climbing square-on); where the ground rises toward the
+  rear (walking backward up a flight, forward down one) the base also rises and pitches
+  further nose down with that slope (``behind_height``, ``behind_pitch``, low-passed): the
+  knees bend backward, and the shins met the step behind;
 - stance feet stay where they are in the world and are mapped into the desired base
   frame, which leads the actual one by the commanded motion over a short horizon (with
   velocity damping, stronger across the heading; the push capped at ``max_push`` and at
   ``push_per_friction`` x the foot friction, since the stance legs' horizontal force grows
-  with it and a full push slid the feet on slippery ground): leg IK of those points moves the body; a stance
+  with it and a full push slid the feet on slippery ground; where the commanded motion climbs
+  the ground under the body, at ``climb_push_per_friction``, since less push there cost
+  velocity tracking): leg IK of those points moves the body; a stance
   foot takes up the roll, pitch and height part of that frame gradually over its stance
   (``TrotParams.stance_ramp``: a foot just down, with little load yet, slipped or tipped
   the body when asked for the whole correction at once); each stance foot's weight share
@@ -90,7 +94,7 @@ class TrotParams:
     posture_rate: float = 0.12  # m/s: how fast the trot follows a change of the posture's height
     posture_rate_angle: float = 0.5  # rad/s: ... and of its pitch and roll
     late_start: float = 0.15  # share of a swing past which a foot waits for its next swing to start
-    push_per_friction: float = 0.07  # m of push per unit of foot friction, up to max_push (0: max_push at any friction)
+    push_per_friction: float = 0.05  # m of push per unit of foot friction, up to max_push (0: max_push; 0.07 slid more feet)
     stance_ramp: float = 1.0  # share of a stance over which a foot takes up the roll, pitch and height correction (0: at once)
     behind_height: float = 0.12  # m of base height per unit of ground slope rising toward the rear (0: off)
     behind_pitch: float = 0.3  # extra share of that slope the base pitches with, nose down (0: off)
@@ -100,6 +104,9 @@ class TrotParams:
     shin_slope: float = 1.0  # footholds keep the ground behind them (the knees' side) below this rise per m (0: off)
     step_turn_cap: float = 0.3  # rad/s: the most the trot turns over stepped ground (terrain known; 0: off)
     step_residual: float = 0.06  # m: stepped ground: a plane fitted under the body misses a sample by more than this
+    climb_push_per_friction: float = 0.07  # ... where the command climbs ground rising more than climb_grade (terrain known)
+    climb_grade: float = 0.1  # rise per m along the commanded motion, of the plane under the body
+    map_ground: float = 0.5  # share of the ground plane's height and pitch from the terrain under the body (0: feet only)
 
 
 @dataclass
@@ -192,7 +199,8 @@ _TERRAIN_PITCH, _SAMPLES, _UNDER = _P["terrain_pitch"], _P["path_samples"], _P["
 _LATE_START, _PUSH_MU, _RAMP = _P["late_start"], _P["push_per_friction"], _P["stance_ramp"]
 _BEHIND_H, _BEHIND_P, _BEHIND_TAU = _P["behind_height"], _P["behind_pitch"], _P["behind_tau"]
 _LAT_DAMP, _SHIN, _CLIMB_P = _P["lat_damping"], _P["shin_slope"], _P["climb_pitch"]
-_TURN_CAP, _STEP_RES = _P["step_turn_cap"], _P["step_residual"]
+_TURN_CAP, _STEP_RES, _MAP_GROUND = _P["step_turn_cap"], _P["step_residual"], _P["map_ground"]
+_CLIMB_PUSH_MU, _CLIMB_GRADE = _P["climb_push_per_friction"], _P["climb_grade"]
 _ORDERED_SHIFTS = np.ascontiguousarray(EDGE_SHIFTS[EDGE_ORDER])
 _TOTAL_MASS = R.total_mass()
 
@@ -218,9 +226,10 @@ _STEP_PINV = np.ascontiguousarray(np.linalg.pinv(_STEP_DESIGN))
 
 
 @numba.njit(cache=True)
-def step_residual(base_pos, yaw, course_args):
-    """The largest miss (m) of a plane fitted by least squares to the ground under the body
-    (``STEP_GRID``): 0 on a plane or a slope's face, 4.5-13 cm on a level-6 flight."""
+def ground_under_body(base_pos, yaw, course_args):
+    """The plane fitted by least squares to the ground under the body (``STEP_GRID``), as
+    (height under the base, rise per m along the heading, rise per m across it), and its
+    largest miss (m): 0 on a plane or a slope's face, 4.5-13 cm on a level-6 flight."""
     n = STEP_GRID.shape[0]
     c, s = np.cos(yaw), np.sin(yaw)
     xs, ys, hs = np.empty(n), np.empty(n), np.empty(n)
@@ -232,7 +241,13 @@ def step_residual(base_pos, yaw, course_args):
     worst = 0.0
     for j in range(n):
         worst = max(worst, abs(hs[j] - coef[0] - coef[1] * STEP_GRID[j, 0] - coef[2] * STEP_GRID[j, 1]))
-    return worst
+    return coef, worst
+
+
+@numba.njit(cache=True)
+def step_residual(base_pos, yaw, course_args):
+    """The largest miss (m) of the plane under the body (``ground_under_body``)."""
+    return ground_under_body(base_pos, yaw, course_args)[1]
 
 
 @numba.njit(cache=True)
@@ -243,7 +258,13 @@ def _trot_step(base_pos, base_quat, vel_w, ang_vel_b, feet_w, contact, payload, 
     yaw = np.arctan2(base_rot[1, 0], base_rot[0, 0])
     standing = not gait_on
     cap = p[_TURN_CAP]
-    if perceptive and 0 < cap < abs(command[1]) and step_residual(base_pos, yaw, course_args) > p[_STEP_RES]:
+    map_plane, miss = np.zeros(3), 0.0
+    if perceptive and (p[_MAP_GROUND] > 0 or p[_CLIMB_PUSH_MU] > 0 or 0 < cap < abs(command[1])):
+        map_plane, miss = ground_under_body(base_pos, yaw, course_args)
+    push_mu = p[_PUSH_MU]
+    if perceptive and p[_CLIMB_PUSH_MU] > 0 and map_plane[1] * command[0] > p[_CLIMB_GRADE] * abs(command[0]):
+        push_mu = p[_CLIMB_PUSH_MU]  # climbing: the lower push cost velocity tracking
+    if perceptive and 0 < cap < abs(command[1]) and miss > p[_STEP_RES]:
         command = command.copy()  # turning over stepped ground: every fall traced on high stairs came in a turn
         command[1] = min(max(command[1], -cap), cap)
     foot_phase = np.empty(4)
@@ -311,7 +332,7 @@ def _trot_step(base_pos, base_quat, vel_w, ang_vel_b, feet_w, contact, payload, 
         lead[i] = base_pos[i] + v_cmd[i] * p[_LEAD] + p[_REF_GAIN] * (ref[i] - base_pos[i]) - damp[i]
     px, py = lead[0] - base_pos[0], lead[1] - base_pos[1]
     n_push = np.hypot(px, py)
-    max_push = min(p[_MAX_PUSH], p[_PUSH_MU] * friction) if p[_PUSH_MU] > 0 else p[_MAX_PUSH]
+    max_push = min(p[_MAX_PUSH], push_mu * friction) if push_mu > 0 else p[_MAX_PUSH]
     if n_push > max_push:
         lead[0], lead[1] = base_pos[0] + px * max_push / n_push, base_pos[1] + py * max_push / n_push
     yaw_rate = base_rot[2, 0] * ang_vel_b[0] + base_rot[2, 1] * ang_vel_b[1] + base_rot[2, 2] * ang_vel_b[2]
@@ -320,6 +341,13 @@ def _trot_step(base_pos, base_quat, vel_w, ang_vel_b, feet_w, contact, payload, 
     ground_z = -(offset + normal[0] * lead[0] + normal[1] * lead[1]) / normal[2]
     c, s = np.cos(des_yaw), np.sin(des_yaw)
     slope_fwd = -(normal[0] * c + normal[1] * s) / normal[2]
+    share = p[_MAP_GROUND] if perceptive else 0.0
+    if share > 0:  # the feet's plane jumps by a riser as a foot lands a step lower; the map's moves with the body
+        ax, ay = lead[0] - base_pos[0], lead[1] - base_pos[1]
+        cy, sy = np.cos(yaw), np.sin(yaw)
+        map_z = map_plane[0] + map_plane[1] * (cy * ax + sy * ay) + map_plane[2] * (cy * ay - sy * ax)
+        ground_z += share * (map_z - ground_z)
+        slope_fwd += share * (map_plane[1] - slope_fwd)
     behind_f[0] += CONTROL_DT / (p[_BEHIND_TAU] + CONTROL_DT) * (max(-slope_fwd, 0.0) - behind_f[0])
     behind = behind_f[0]  # the ground rises toward the rear: the shins meet the step behind
     des_pos = np.array([lead[0], lead[1], ground_z + posture[0] + p[_BEHIND_H] * behind])
