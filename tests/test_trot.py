@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -59,15 +61,24 @@ def test_trots_on_flat_ground_at_the_commanded_velocity(command):
 
 def test_lateral_damping_cuts_the_sideways_drift_on_stairs():
     """Across the heading no command asks for speed: the trot damps lateral velocity harder
-    (``lat_damping``), and walking up a flight the base drifts sideways less than without."""
+    (``lat_damping``), and walking up a flight with the ground plane of the feet alone
+    (``map_ground`` 0) the base drifts sideways less than without. Half the plane from the
+    terrain under the body (the default) cuts that drift by itself, and with both the base
+    drifts less than with neither."""
     drift = {}
-    for name, params in (("damped", TrotParams()), ("undamped", TrotParams(lat_damping=0.0))):
+    feet_only = TrotParams(map_ground=0.0)
+    for name, params in (
+        ("damped", feet_only),
+        ("undamped", dataclasses.replace(feet_only, lat_damping=0.0)),
+        ("default", TrotParams()),
+    ):
         lateral: list[float] = []
         for seed in (0, 1):
             fell, _, _ = _walk("stairs_up", 4, (0.5, 0.2), seed, lateral=lateral, params=params)
             assert not fell, (name, seed)
         drift[name] = float(np.mean(lateral))
     assert drift["damped"] < 0.85 * drift["undamped"], drift
+    assert drift["default"] < 0.85 * drift["undamped"], drift
 
 
 def test_climbs_and_descends_low_stairs():
@@ -181,7 +192,13 @@ def test_stopping_mid_stride_lands_the_swinging_feet_first_and_starting_waits_fo
     assert waiting.any() and not swinging[waiting].any()
 
 
-@pytest.mark.parametrize(("params", "expected"), [(TrotParams(), 0.08 - 0.07 * 0.4), (TrotParams(push_per_friction=0.0), 0.0)])
+_P = TrotParams()
+
+
+@pytest.mark.parametrize(
+    ("params", "expected"),
+    [(_P, min(_P.max_push, 1.2 * _P.push_per_friction) - 0.4 * _P.push_per_friction), (TrotParams(push_per_friction=0.0), 0.0)],
+)
 def test_the_stance_push_shrinks_with_the_foot_friction(params, expected):
     """The desired base leads the actual by at most ``push_per_friction`` x mu (and
     ``max_push``): the stance legs' horizontal force grows with the push, and on slippery
