@@ -104,7 +104,7 @@ class TrotParams:
     shin_slope: float = 1.0  # footholds keep the ground behind them (the knees' side) below this rise per m (0: off)
     step_turn_cap: float = 0.3  # rad/s: the most the trot turns over stepped ground (terrain known; 0: off)
     step_residual: float = 0.06  # m: stepped ground: a plane fitted under the body misses a sample by more than this
-    climb_push_per_friction: float = 0.07  # ... where the command climbs ground rising more than climb_grade (terrain known)
+    climb_push_per_friction: float = 0.07  # push_per_friction where the command climbs over climb_grade (terrain known; 0: off)
     climb_grade: float = 0.1  # rise per m along the commanded motion, of the plane under the body
     map_ground: float = 0.5  # share of the ground plane's height and pitch from the terrain under the body (0: feet only)
 
