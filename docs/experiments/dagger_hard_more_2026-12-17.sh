@@ -9,17 +9,21 @@
 # quasi-level protocol and the standing workspace. From the repository root; alone on the 2 cores about
 # 25 minutes of training and collection (with sim processes beside it, training ran at 0.9-1.6k samples/s against 29k alone)
 # and 25 of evaluation.
+# DISTILL_ARGS adds tawbc-distill options; they must be the ones FROM's run was started with (a resume checks).
+# EVAL=0 stops after training.
 # Usage: FROM=runs/c14/student10 E=runs/d19 docs/experiments/dagger_hard_more_2026-12-17.sh
 set -euo pipefail
 B=${B:-.venv/bin}
 FROM=${FROM:?set FROM to a finished ten-times run}
 E=${E:-runs/dagger_hard_more}
+DISTILL_ARGS=${DISTILL_ARGS:-}
 mkdir -p "$E"
 [[ -d "$E/ta-wbc" ]] || cp -r "$FROM/students/ta-wbc" "$E/ta-wbc"
 $B/tawbc-distill --dataset "$FROM/rollouts/wbc" --dataset "$FROM/rollouts/loco" --out "$E/ta-wbc" --seed 0 --resume \
   --epochs 30 --round-epochs 10 --dagger-rounds 6 --episodes-per-round 96 --episode-seconds 20 --workers 2 \
   --dagger-terrain stairs_up,stairs_down,steps --dagger-levels 2-9 \
-  --eval-episodes 1 --eval-levels 0-2 --eval-seconds 9
+  --eval-episodes 1 --eval-levels 0-2 --eval-seconds 9 $DISTILL_ARGS
+[[ ${EVAL:-1} == 0 ]] && exit 0
 P=$E/ta-wbc/rounds/round_006
 mkdir -p "$E/eval"
 ev() { OMP_NUM_THREADS=1 $B/tawbc-eval --policy $P --terrain "$1" --levels 0-9 --episodes 40 --targets-per-episode 4 \

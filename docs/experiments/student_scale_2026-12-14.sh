@@ -8,7 +8,7 @@
 # From the repository root; E (default runs/student_scale) is the output folder, and rerunning
 # resumes it (an existing dataset, e.g. one copied from another run, is reused as far as it
 # goes). DISTILL_ARGS adds tawbc-distill options (e.g. "--privileged physics+velocity"). Run it alone:
-# two torch trainings sharing the 2 cores each ran some 30 x slower.
+# two torch trainings sharing the 2 cores each ran some 30 x slower. EVAL=0 stops after training.
 set -euo pipefail
 B=${B:-.venv/bin}
 E=${E:-runs/student_scale}
@@ -23,6 +23,7 @@ $B/tawbc-collect --expert loco --terrain mix --levels 0-9 --episodes $LOCO --epi
 $B/tawbc-distill --dataset $E/rollouts/wbc --dataset $E/rollouts/loco --out $E/students/ta-wbc --seed 0 --resume \
   --epochs 30 --round-epochs 10 --dagger-rounds 3 --episodes-per-round $ROUND --episode-seconds 20 --workers 2 \
   --eval-episodes 1 --eval-levels 0-2 --eval-seconds 9 $DISTILL_ARGS
+[[ ${EVAL:-1} == 0 ]] && exit 0
 $B/tawbc-eval --policy $E/students/ta-wbc --terrain mix --levels 0-9 --episodes 2 --seed 700000 \
   --targets-per-episode 4 --log --out $E/eval/complex
 $B/tawbc-eval --policy $E/students/ta-wbc --episodes 0 --mixed-course 5 --mixed-level 4 --seed 700000 --log \
