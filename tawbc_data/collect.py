@@ -407,6 +407,13 @@ def build_parser() -> argparse.ArgumentParser:
         help="share of the base commands that stand still (default %(default)s, the evaluation's); "
         "higher collects more standing reach data",
     )
+    p.add_argument(
+        "--beta",
+        type=float,
+        default=0.0,
+        help="share of the steps on which the gated expert (pi_s where I(s) = 1, pi_l elsewhere) acts instead of the "
+        "driver, as in a DAgger round (default 0; 1: the gated expert drives)",
+    )
     p.add_argument("--workers", type=int, default=1, help="local processes simulating episodes (default 1)")
     p.add_argument(
         "--ray", nargs="?", const="", default=None, metavar="ADDRESS", help="run on Ray: a local cluster on loopback, or ADDRESS"
@@ -445,6 +452,7 @@ def config_from_args(args: argparse.Namespace) -> CollectConfig:
         exteroception=args.exteroception,
         goal_sampling=args.goal_sampling,
         standing_share=args.standing_share,
+        beta=args.beta,
     )
 
 
