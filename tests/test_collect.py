@@ -35,7 +35,7 @@ def test_frames_hold_the_driver_action_noise_and_both_labels(small_dataset):
     np.testing.assert_allclose(last, fr[F.ACTION][: fr.episode_length[0] - 1], atol=1e-6)
 
 
-def test_with_beta_one_the_gated_expert_drives(tmp_path):
+def test_with_beta_one_the_gated_expert_drives(tmp_path, capsys):
     """pi_l drives, but with beta 1 every applied mean is the gated expert's label: pi_s's under
     a standing command (I(s) = 1 on any ground), pi_l's while walking on the stairs."""
     assert main(["--expert", "loco", "--terrain", "stairs_up", "--levels", "3", "--seed", "5", "--episode-seconds", "11",
@@ -47,6 +47,8 @@ def test_with_beta_one_the_gated_expert_drives(tmp_path):
     np.testing.assert_array_equal(fr[F.ACTION_MEAN][~gate], fr[F.LABEL_MEAN["loco"]][~gate])
     assert np.abs(fr[F.ACTION_MEAN][gate] - fr[F.LABEL_MEAN["loco"]][gate]).max() > 0.01
     assert main(["--expert", "loco", "--episodes", "1", "--beta", "1.5", "--out", str(tmp_path / "x")]) == 2
+    assert "beta 1.5 is out of range" in capsys.readouterr().err
+    assert not (tmp_path / "x").exists()
 
 
 def test_a_frame_restores_from_its_simulator_state(small_dataset):

@@ -25,11 +25,11 @@ torch.set_num_threads(1)
 clock = PROPRIO_SLICES["gait_clock"]
 for path in sys.argv[2:]:
     data = DistillData.from_paths([path], student.cfg.history)
-    kind = np.asarray(load([path], (F.TERRAIN_TYPE,)).columns[F.TERRAIN_TYPE]).reshape(-1)
-    names = np.array(TERRAIN_TYPES)[kind.astype(int)] if kind.dtype.kind in "iuf" else kind.astype(str)
+    kind = np.asarray(load([path], (F.TERRAIN_TYPE,)).columns[F.TERRAIN_TYPE]).reshape(-1)  # index into TERRAIN_TYPES
+    names = np.array(TERRAIN_TYPES)[kind.astype(int)]
     still = (data.proprio[:, clock].abs().sum(1) == 0).numpy() & (data.gate.numpy() == 1)
     print(f"{path}: {len(data)} frames")
-    for label, where in (("flat", names == "flat"), ("stairs", np.char.startswith(names.astype(str), "stairs"))):
+    for label, where in (("flat", names == "flat"), ("stairs", np.char.startswith(names, "stairs"))):
         idx = np.flatnonzero(still & where)
         print(f"  standing, gait off, {label}: {len(idx)} frames ({len(idx) / len(data):.1%})", end="")
         if len(idx) == 0:

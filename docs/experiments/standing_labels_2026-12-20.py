@@ -13,7 +13,7 @@ import sys
 import numpy as np
 import torch
 
-from distill.policy import StudentPolicy
+from distill.policy import StudentPolicy, load_student
 from tawbc_data.experts import load_policy
 from tawbc_data.experts.protocol import batch_obs
 from tawbc_data.sim.env import B2Z1Env, EnvConfig
@@ -22,8 +22,7 @@ from tawbc_data.sim.observation import PROPRIO_SLICES
 run, episodes, cell, seed0 = sys.argv[1], int(sys.argv[2]), sys.argv[3], int(sys.argv[4])
 terrain, level = cell.split(":")
 env = B2Z1Env(EnvConfig(terrain=terrain, level=int(level), episode_length_s=20.0))
-student = StudentPolicy.from_run_dir(run)
-student._session = None  # eager PyTorch, for the gradient
+student = StudentPolicy(load_student(run))  # eager PyTorch (not the ONNX export), for the gradient
 experts = {name: load_policy(name, env.course) for name in ("wbc", "loco")}
 last_action = PROPRIO_SLICES["last_action"]
 rows, copy = [], []  # (standing, gait on, student - pi_s (12), student - pi_l (12)); (standing, gait on, trace / 12)
