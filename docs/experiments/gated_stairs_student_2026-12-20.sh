@@ -5,7 +5,8 @@
 # (docs/RESULTS.md, twenty-sixth and twenty-seventh sessions). The dataset enters tawbc-distill through
 # DISTILL_ARGS, in both the ten-times phase and the hard rounds. REUSE (a finished reference run, e.g.
 # runs/s27) hard-links its pi_s and pi_l collections instead of collecting them again (same seeds, same data).
-# From the repository root; alone on the 2 cores about 10 minutes more than the reference recipe.
+# From the repository root; alone on the 2 cores it trained in 87 minutes, the host slowed in the hard rounds
+# (827k offline frames against the reference recipe's 710k).
 # Usage: E=runs/s29 REUSE=runs/s27 docs/experiments/gated_stairs_student_2026-12-20.sh
 set -euo pipefail
 B=${B:-.venv/bin}
