@@ -19,7 +19,7 @@ from distill.train import ACTOR_LATENTS, Run, TrainConfig, evaluate_student, fit
 from tawbc_data.collect import parse_levels, parse_terrain
 from tawbc_data.dataset import DatasetError
 from tawbc_data.dataset.meta import atomic_write_json
-from tawbc_data.sim.commands import GOAL_MODES
+from tawbc_data.sim.commands import GOAL_MODES, STANDING_SHARE
 
 DAGGER_DIR = "dagger"
 
@@ -77,6 +77,12 @@ def build_parser() -> argparse.ArgumentParser:
         "(drawn uniformly per episode), e.g. where the student falls",
     )
     p.add_argument("--dagger-levels", default="0-9", help="terrain levels of the DAgger rounds, A or A-B (default 0-9)")
+    p.add_argument(
+        "--dagger-standing-share",
+        type=float,
+        default=STANDING_SHARE,
+        help="share of the DAgger rounds' base commands that stand still (default %(default)s, the training distribution's)",
+    )
     p.add_argument("--beta", type=float, default=0.5, help="expert share of the first DAgger round (default 0.5)")
     p.add_argument("--beta-decay", type=float, default=0.5, help="beta of round r = beta * decay^(r-1)")
     p.add_argument(
@@ -124,6 +130,8 @@ def main(argv: list[str] | None = None) -> int:
                 raise ValueError(f"--{name.replace('_', '-')} {getattr(args, name)} is out of range; allowed: >= 0")
         if not 0 <= args.beta <= 1 or not 0 <= args.beta_decay <= 1:
             raise ValueError("--beta and --beta-decay must lie in [0, 1]")
+        if not 0 <= args.dagger_standing_share <= 1:
+            raise ValueError(f"--dagger-standing-share {args.dagger_standing_share} is out of range; allowed: [0, 1]")
         for flag in ("--dagger-terrain", "--eval-terrain"):
             try:
                 parse_terrain(getattr(args, flag[2:].replace("-", "_")))
@@ -241,6 +249,7 @@ def _collect_round(args, run: Run, r: int, beta: float, dagger: Path) -> None:
         episode_length_s=args.episode_seconds,
         goal_sampling=args.goal_sampling,
         beta=beta,
+        standing_share=args.dagger_standing_share,
     )
     log(f"round {r}: {todo} DAgger episodes, beta {beta:.3f}")
     collect(

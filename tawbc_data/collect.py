@@ -207,6 +207,7 @@ def episode_meta(env: B2Z1Env, seed: int, driver: str, fell: bool) -> dict:
         "driver": driver,
         "terrain": env.config.terrain,
         "level": env.config.level,
+        "standing_share": env.config.standing_share,
         "fell": fell,
         "mjcf_sha256": mjcf_hash(env.course),
         "course": course_meta(env.config.course_spec()),
@@ -253,7 +254,9 @@ def run_episode(config: CollectConfig, spec: EpisodeSpec) -> EpisodeResult:
 def dataset_meta(config: CollectConfig) -> dict:
     """The dataset-level part of meta/tawbc.json."""
     env_config = dataclasses.asdict(config.env_config(TERRAIN_TYPES[0], 0))
-    for per_episode in ("terrain", "level", "seed"):
+    # what may differ between the episodes of one dataset (each episode's metadata records it): a DAgger
+    # aggregate holds rounds drawn with other command shares
+    for per_episode in ("terrain", "level", "seed", "standing_share"):
         env_config.pop(per_episode)
     versions = {"python": platform.python_version(), "mujoco": mujoco.__version__, "numpy": np.__version__}
     for package in ("tawbc", "pyarrow", "torch"):

@@ -242,8 +242,10 @@ def test_offline_then_dagger_run_resumes_and_is_a_policy_everywhere(small_datase
     old = json.loads((out / "run.json").read_text())
     del old["training"]["actor_latent"]
     (out / "run.json").write_text(json.dumps(old))
-    # round 2 on one terrain type and level (DAgger where the student falls), judged on two types
+    # round 2 on one terrain type and level (DAgger where the student falls), all standing, judged on two
+    # types; its episodes join the same aggregate as round 1's
     hard = ["--dagger-terrain", "steps", "--dagger-levels", "3", "--eval-terrain", "stairs_up,steps"]
+    hard += ["--dagger-standing-share", "1"]
     assert distill_main([*common, "--dagger-rounds", "2", "--resume", *hard]) == 0
     run = json.loads((out / "run.json").read_text())
     assert [r["round"] for r in run["rounds"]] == [0, 1, 2]
@@ -257,6 +259,9 @@ def test_offline_then_dagger_run_resumes_and_is_a_policy_everywhere(small_datase
     dagger = load(out / "dagger")
     assert [m["round"] for m in dagger.episode_meta] == [1, 2]
     assert (dagger.episode_meta[1]["terrain"], dagger.episode_meta[1]["level"]) == ("steps", 3)
+    assert [m["standing_share"] for m in dagger.episode_meta] == [0.2, 1.0]
+    start = dagger.episode_start[1]
+    assert np.all(dagger[F.BASE_COMMAND][start : start + dagger.episode_length[1]] == 0)  # every command stands
     from viz.cli import main as viz_main
 
     assert viz_main([str(out / "dagger"), "--episode", "1", "--out", str(tmp_path / "dagger.rrd")]) == 0  # DAgger data replays
@@ -341,16 +346,17 @@ def test_a_grid_student_trains_on_grid_data_and_is_given_the_grid(small_dataset,
 
 
 BAD_OPTIONS = [
-    ("--threads", "threads 0 is out of range"),
-    ("--epochs", "epochs 0 is out of range"),
-    ("--dagger-terrain", "--dagger-terrain: terrain '0' is unknown"),
-    ("--eval-terrain", "--eval-terrain: terrain '0' is unknown"),
+    ("--threads", "0", "threads 0 is out of range"),
+    ("--epochs", "0", "epochs 0 is out of range"),
+    ("--dagger-terrain", "0", "--dagger-terrain: terrain '0' is unknown"),
+    ("--eval-terrain", "0", "--eval-terrain: terrain '0' is unknown"),
+    ("--dagger-standing-share", "1.5", "--dagger-standing-share 1.5 is out of range"),
 ]
 
 
-@pytest.mark.parametrize(("option", "message"), BAD_OPTIONS)
-def test_bad_training_options_exit_with_one_clear_error(option, message, tmp_path, capsys):
-    assert distill_main(["--dataset", str(tmp_path), "--out", str(tmp_path / "run"), option, "0"]) == 2
+@pytest.mark.parametrize(("option", "value", "message"), BAD_OPTIONS)
+def test_bad_training_options_exit_with_one_clear_error(option, value, message, tmp_path, capsys):
+    assert distill_main(["--dataset", str(tmp_path), "--out", str(tmp_path / "run"), option, value]) == 2
     assert message in capsys.readouterr().err
     assert not (tmp_path / "run").exists()
 

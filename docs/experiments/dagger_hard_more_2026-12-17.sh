@@ -10,6 +10,7 @@
 # 25 minutes of training and collection (with sim processes beside it, training ran at 0.9-1.6k samples/s against 29k alone)
 # and 25 of evaluation.
 # DISTILL_ARGS adds tawbc-distill options; they must be the ones FROM's run was started with (a resume checks).
+# HARD_ARGS adds options for these rounds only (DAgger settings, e.g. --dagger-standing-share 0.4).
 # EVAL=0 stops after training.
 # Usage: FROM=runs/c14/student10 E=runs/d19 docs/experiments/dagger_hard_more_2026-12-17.sh
 set -euo pipefail
@@ -17,12 +18,13 @@ B=${B:-.venv/bin}
 FROM=${FROM:?set FROM to a finished ten-times run}
 E=${E:-runs/dagger_hard_more}
 DISTILL_ARGS=${DISTILL_ARGS:-}
+HARD_ARGS=${HARD_ARGS:-}
 mkdir -p "$E"
 [[ -d "$E/ta-wbc" ]] || cp -r "$FROM/students/ta-wbc" "$E/ta-wbc"
 $B/tawbc-distill --dataset "$FROM/rollouts/wbc" --dataset "$FROM/rollouts/loco" --out "$E/ta-wbc" --seed 0 --resume \
   --epochs 30 --round-epochs 10 --dagger-rounds 6 --episodes-per-round 96 --episode-seconds 20 --workers 2 \
   --dagger-terrain stairs_up,stairs_down,steps --dagger-levels 2-9 \
-  --eval-episodes 1 --eval-levels 0-2 --eval-seconds 9 $DISTILL_ARGS
+  --eval-episodes 1 --eval-levels 0-2 --eval-seconds 9 $DISTILL_ARGS $HARD_ARGS
 [[ ${EVAL:-1} == 0 ]] && exit 0
 P=$E/ta-wbc/rounds/round_006
 mkdir -p "$E/eval"
