@@ -31,7 +31,7 @@ import numpy as np
 
 from tawbc_data.dataset import features as F
 from tawbc_data.dataset.episode import EpisodeBuffer
-from tawbc_data.dataset.meta import DatasetError
+from tawbc_data.dataset.meta import PER_EPISODE_ENV_KEYS, DatasetError
 from tawbc_data.experts import POLICY_NAMES, is_policy_spec, load_policy, make_policy, policy_exteroception
 from tawbc_data.experts.protocol import batch_obs
 from tawbc_data.sim.commands import GOAL_MODES, STANDING_SHARE
@@ -254,9 +254,7 @@ def run_episode(config: CollectConfig, spec: EpisodeSpec) -> EpisodeResult:
 def dataset_meta(config: CollectConfig) -> dict:
     """The dataset-level part of meta/tawbc.json."""
     env_config = dataclasses.asdict(config.env_config(TERRAIN_TYPES[0], 0))
-    # what may differ between the episodes of one dataset (each episode's metadata records it): a DAgger
-    # aggregate holds rounds drawn with other command shares
-    for per_episode in ("terrain", "level", "seed", "standing_share"):
+    for per_episode in PER_EPISODE_ENV_KEYS:
         env_config.pop(per_episode)
     versions = {"python": platform.python_version(), "mujoco": mujoco.__version__, "numpy": np.__version__}
     for package in ("tawbc", "pyarrow", "torch"):

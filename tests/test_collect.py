@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+
 import mujoco
 import numpy as np
 import pytest
@@ -99,6 +101,17 @@ def test_resume_continues_to_the_same_dataset(tmp_path, small_dataset):
     a, b = load(tmp_path / "ds"), load(small_dataset)
     for name in a.columns:
         np.testing.assert_array_equal(a[name], b[name], err_msg=name)
+
+
+def test_a_dataset_from_before_the_standing_share_moved_to_the_episodes_resumes(tmp_path, small_dataset):
+    config = CollectConfig(driver="wbc", **SMALL_RUN)
+    collect(config, tmp_path / "ds", episodes=1, progress=False)
+    meta_path = tmp_path / "ds" / "meta" / "tawbc.json"
+    meta = json.loads(meta_path.read_text())
+    meta["env_config"]["standing_share"] = config.standing_share  # as the earlier version wrote it
+    meta_path.write_text(json.dumps(meta))
+    assert collect(config, tmp_path / "ds", episodes=2, resume=True, progress=False)["new_episodes"] == 1
+    assert [e["standing_share"] for e in load(tmp_path / "ds").episode_meta] == [config.standing_share] * 2
 
 
 def test_cli_errors(tmp_path, small_dataset, capsys):

@@ -40,6 +40,9 @@ INFO_PATH = "meta/info.json"
 STATS_PATH = "meta/stats.json"
 TASKS_PATH = "meta/tasks.parquet"
 TAWBC_PATH = "meta/tawbc.json"
+# env settings each episode's metadata records, so they may differ within a dataset (a DAgger aggregate holds
+# rounds drawn with other command shares) and stay out of its env_config
+PER_EPISODE_ENV_KEYS = ("terrain", "level", "seed", "standing_share")
 DATA_PATH = "data/chunk-{chunk_index:03d}/file-{file_index:03d}.parquet"
 EPISODES_PATH = "meta/episodes/chunk-{chunk_index:03d}/file-{file_index:03d}.parquet"
 STATS_KEYS = ("min", "max", "mean", "std", "count")

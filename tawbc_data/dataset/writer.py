@@ -102,6 +102,8 @@ class DatasetWriter:
                 "write to another folder"
             )
         ours = M.read_json(self.root / M.TAWBC_PATH)
+        if isinstance(ours.get("env_config"), dict):  # datasets written before standing_share left env_config
+            ours["env_config"] = {k: v for k, v in ours["env_config"].items() if k not in M.PER_EPISODE_ENV_KEYS}
         for key in SCHEMA_KEYS:
             if ours.get(key) != dataset_meta.get(key):
                 raise M.DatasetError(
