@@ -6,7 +6,9 @@ with the distillation's train/validation split by episode:
 of one terrain type, from (o^p, the foot rings, h_t), then with more inputs the student does not have: the
 exact terrain on a dense grid around each foot (13 x 9 points, 3 cm x 2 cm, from the episode's course), each
 foot's last contact point (a swing foot's liftoff point) and the base velocity, both in the heading frame, and
-all of them together. ONLY_RINGS=1 stops after the first fit. Prints the mean |fit - label| per level band,
+all of them together. ONLY_RINGS=1 stops after the first fit; EPOCHS and WIDTHS (e.g. 1024,1024,512) change
+the MLP's training and hidden layers; BREAKDOWN=1 also prints the training error per joint in stance and swing
+and by swing progress. Prints the mean |fit - label| per level band,
 training / validation episodes. The course is rebuilt from each episode's seed, and the rings are recomputed
 from it as a check (the largest difference from the logged ones is printed).
 
@@ -36,12 +38,15 @@ from distill.train import TrainConfig, fit, init_student
 from tawbc_data.dataset import features as F
 from tawbc_data.dataset import load
 from tawbc_data.sim.env import B2Z1Env, EnvConfig
+from tawbc_data.sim.gait import DUTY_FACTOR, FOOT_PHASE_OFFSETS
 from tawbc_data.sim.observation import PROPRIO_SLICES
 from tawbc_data.sim.sensing import FOOT_RADIUS, HEIGHT_CLIP, RING_OFFSETS, sample_heights
 from tawbc_data.sim.terrain import TERRAIN_TYPES
 
 BANDS = ((0, 2), (3, 4), (5, 5), (6, 9))
-CONTACT = PROPRIO_SLICES["foot_contact"]
+EPOCHS = int(os.environ.get("EPOCHS", 15))  # the info probe's training
+WIDTHS = tuple(int(w) for w in os.environ.get("WIDTHS", "512,256,128").split(","))
+CONTACT, CLOCK = PROPRIO_SLICES["foot_contact"], PROPRIO_SLICES["gait_clock"]
 _gx, _gy = np.meshgrid(np.arange(-0.10, 0.27, 0.03), np.arange(-0.08, 0.081, 0.02), indexing="ij")
 DENSE = np.stack([_gx.ravel(), _gy.ravel()], 1)  # (117, 2) in the heading frame
 
@@ -123,10 +128,10 @@ def info_probe(terrain: str, paths: list[str]) -> None:
         x = torch.tensor(np.concatenate([base, *more], 1)[keep])
         y, v = torch.tensor(label), torch.tensor(val)
         x = (x - x[~v].mean(0)) / x[~v].std(0).clamp_min(1e-3)
-        net = mlp([x.shape[1], 512, 256, 128, 12])
+        net = mlp([x.shape[1], *WIDTHS, 12])
         opt = torch.optim.Adam(net.parameters(), 1e-3)
         train = torch.nonzero(~v).ravel()
-        epochs, batch = 15, 1024
+        epochs, batch = EPOCHS, 1024
         sched = torch.optim.lr_scheduler.CosineAnnealingLR(opt, epochs * (len(train) // batch + 1))
         for _ in range(epochs):
             perm = train[torch.randperm(len(train))]
@@ -138,10 +143,33 @@ def info_probe(terrain: str, paths: list[str]) -> None:
                 opt.step()
                 sched.step()
         with torch.no_grad():
-            err = (net(x) - y).abs().mean(1).numpy()
+            full = (net(x) - y).abs().numpy()
+        err = full.mean(1)
+        if os.environ.get("BREAKDOWN"):
+            breakdown(full[~val], proprio[rows][keep][~val])
 
         cells = [band(err, val, (level >= lo) & (level <= hi), f"{lo}-{hi}") for lo, hi in BANDS]
         print(f"  {tag}: all {err[~val].mean():.3f}/{err[val].mean():.3f}; levels " + ", ".join(cells), flush=True)
+
+
+def breakdown(full: np.ndarray, proprio: np.ndarray) -> None:
+    """The training error per joint (hip, thigh, calf) in stance and swing (the contact flag of o^p), and a
+    swing leg's by swing progress (the gait clock of o^p)."""
+    e = full.reshape(-1, 4, 3)
+    down = proprio[:, CONTACT] > 0.5
+    for name, m in (("stance", down), ("swing", ~down)):
+        joints = " / ".join(f"{e[m][:, j].mean():.3f}" for j in range(3))
+        print(f"    {name} legs ({m.mean():.2f} of legs): hip / thigh / calf {joints}")
+    g = proprio[:, CLOCK]
+    phase = (np.arctan2(g[:, 0], g[:, 4]) / (2 * np.pi)) % 1.0
+    prog = ((phase[:, None] + FOOT_PHASE_OFFSETS[None]) % 1.0 - DUTY_FACTOR) / (1 - DUTY_FACTOR)
+    prog[np.abs(g).sum(1) == 0] = np.nan
+    cells = []
+    for lo in np.arange(-1.4, 1, 0.2):  # stance runs from -DUTY_FACTOR / (1 - DUTY_FACTOR) = -1.38 to 0
+        s = (prog >= lo) & (prog < lo + 0.2)
+        if s.any():
+            cells.append(f"{lo:+.1f}: {e[s].mean():.3f}")
+    print("    by swing progress (negative: stance): " + "  ".join(cells))
 
 
 def specialist(run: str, epochs: int, paths: list[str]) -> None:

@@ -1,0 +1,27 @@
+"""tawbc-collect with pi_l's (and pi_s's) trot parameters overridden, for screening teacher variants
+(docs/RESULTS.md, twenty-ninth session): the overrides replace TrotParams' defaults of every expert built in
+this process and its forked workers.
+
+Usage: .venv/bin/python docs/experiments/trot_variant_collect_2026-12-24.py 'FIELD=VALUE[,FIELD=VALUE]' COLLECT_ARGS...
+e.g.  ... 'shin_slope=0,edge_margin=0.04' --expert loco --terrain stairs_up,stairs_down --levels 2-9 \
+          --episodes 160 --seed 978 --out runs/s31/coll_x
+"""
+
+import dataclasses
+import sys
+
+from tawbc_data import collect
+from tawbc_data.experts.loco import LocoExpert
+from tawbc_data.experts.trot import TrotParams
+
+overrides = {}
+for item in filter(None, sys.argv[1].split(",")):
+    name, value = item.split("=")
+    kind = type(getattr(TrotParams(), name))
+    overrides[name] = (value.lower() in ("1", "true")) if kind is bool else kind(value)
+params = dataclasses.replace(TrotParams(), **overrides)
+defaults = list(LocoExpert.__init__.__defaults__)
+defaults[-1] = params  # the last keyword default is params
+LocoExpert.__init__.__defaults__ = tuple(defaults)
+print(f"trot overrides: {overrides}", flush=True)
+sys.exit(collect.main(sys.argv[2:]))
