@@ -7,10 +7,13 @@ and the offline datasets), with the run's train/validation split by episode, it 
 2. on the gate-0 frames (pi_l's labels) of levels 3-6: the same error with z_hat, with the privileged
    latent z^p and with a zero latent;
 3. the tail of that error: per leg, the worst joint's error in swing and in stance (median, 90th and 99th
-   percentile), the share of legs off by more than 0.5 rad, and the share of the error from legs off by
-   more than 0.3 rad;
+   percentile), the share of legs off by more than 0.5, and the share of the error from legs off by
+   more than 0.3;
 4. the error of the swing legs by swing progress (from the gait clock in o^p);
 5. how the labels themselves move in mid-swing: the worst joint's |second difference| over three frames.
+
+Every error and label change is in action units, as the datasets store the labels (target = default + 0.25 x
+action, so 1 action unit is 0.25 rad); the twenty-eighth session recorded them as rad.
 
 Usage: .venv/bin/python docs/experiments/stairs_fit_2026-12-24.py RUN_DIR DATASET [DATASET ...]
 The twenty-eighth session ran it on runs/s30/hard/ta-wbc/rounds/round_006 with runs/s30/hard/ta-wbc/dagger,
@@ -68,7 +71,7 @@ def rows_of(name: str, lo: int, hi: int, g: int | None = None, val: bool | None 
     return np.flatnonzero(sel)
 
 
-print("1. mean |student - label| (rad), training / validation episodes (frames)")
+print("1. mean |student - label| (action units: 0.25 rad), training / validation episodes (frames)")
 for name in TERRAIN_TYPES:
     for lo, hi in ((0, 2), (3, 4), (5, 5), (6, 9)):
         for g in (0, 1):
@@ -107,9 +110,9 @@ for name in ("slope_up", "steps", "stairs_up", "stairs_down"):
     share = e[worst > 0.3].sum() / e.sum()
     big_swing, big_stance = (worst[~contact] > 0.5).mean(), (worst[contact] > 0.5).mean()
     head = f"  {name:11s}: swing {q(worst[~contact])}, stance {q(worst[contact])}"
-    print(f"{head}; legs > 0.5 rad: swing {big_swing:.3f}, stance {big_stance:.3f}; error share of legs > 0.3 rad {share:.2f}")
+    print(f"{head}; legs > 0.5: swing {big_swing:.3f}, stance {big_stance:.3f}; error share of legs > 0.3 {share:.2f}")
 
-print("4. gate 0, levels 3-6: mean |error| of a swing leg's joints by swing progress (share of legs > 0.5 rad)")
+print("4. gate 0, levels 3-6: mean |error| of a swing leg's joints by swing progress (share of legs > 0.5)")
 for name in ("slope_up", "stairs_up"):
     r = rows_of(name, 3, 6, 0)
     e = errors(r).reshape(-1, 4, 3)

@@ -17,6 +17,8 @@ with tawbc-distill's fit on the stairs-up frames alone for EPOCHS epochs; H=30 g
 CFG='{"foot_hidden": [256], "actor_hidden": [1024, 512, 256]}' a wider network. Prints the mean |student -
 gated label| by level band and gate before and after, training / validation episodes.
 
+Errors are in action units, as the datasets store the labels (1 action unit is 0.25 rad).
+
 Usage: .venv/bin/python docs/experiments/stairs_probe_2026-12-24.py info stairs_up DATASET [DATASET ...]
        .venv/bin/python docs/experiments/stairs_probe_2026-12-24.py specialist RUN_DIR 40 DATASET [DATASET ...]
 The twenty-eighth session ran both on runs/s30/student10/rollouts/loco, runs/s30/gated_stairs and
