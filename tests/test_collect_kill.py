@@ -43,11 +43,18 @@ def test_kills_at_random_moments_leave_a_loadable_prefix_that_resumes_exactly(tm
         out = tmp_path / f"trial{trial}"
         proc = _collect(out)
         # spread the kills over the run: after the k-th commit (k = 0: during start-up), plus
-        # a random delay that lands inside simulation, writing or the commit itself
+        # a random share of the last interval between commits, so that the kill lands inside the
+        # next episode's simulation, writing or commit on a fast host as on a slow one (a fixed
+        # 0-0.3 s ran past the last commit on a fast host)
         target = trial % 8
-        while target and _committed(out) < target and proc.poll() is None:
-            time.sleep(0.005)
-        time.sleep(rng.uniform(0.0, 0.3) if target else rng.uniform(0.5, 2.5))
+        seen, last_commit, interval = 0, time.monotonic(), 0.3
+        while target and seen < target and proc.poll() is None:
+            now_seen = _committed(out)
+            if now_seen > seen:
+                now = time.monotonic()
+                interval, last_commit, seen = min(now - last_commit, 0.3), now, now_seen
+            time.sleep(0.002)
+        time.sleep(rng.uniform(0.0, interval) if target else rng.uniform(0.5, 2.5))
         os.kill(proc.pid, signal.SIGKILL)
         proc.wait()
         if (out / "meta" / "info.json").exists():
