@@ -21,8 +21,8 @@ cell, episodes, seed0 = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
 terrain, level = cell.split(":")
 env = B2Z1Env(EnvConfig(terrain=terrain, level=int(level), episode_length_s=20.0))
 pol = load_policy("loco", env.course)
-n_path = pol.params.path_samples
-rows = []  # per leg-frame: second difference, foothold change, apex change, progress
+path = np.linspace(0, 1, pol.params.path_samples)  # the trot's samples along a swing path
+rows = []  # per mid-swing leg-frame: second difference, foothold change, apex change
 for i in range(episodes):
     obs, info = env.reset(seed=seed0 + i)
     pol.reset(1)
@@ -33,8 +33,8 @@ for i in range(episodes):
         fh, lo = trot._foothold.copy(), trot._liftoff.copy()
         apex = np.empty(4)
         for k in range(4):
-            t = np.linspace(0, 1, n_path)
-            apex[k] = np.max(env.course.height(lo[k, 0] + t * (fh[k, 0] - lo[k, 0]), lo[k, 1] + t * (fh[k, 1] - lo[k, 1])))
+            xs, ys = lo[k, 0] + path * (fh[k, 0] - lo[k, 0]), lo[k, 1] + path * (fh[k, 1] - lo[k, 1])
+            apex[k] = np.max(env.course.height(xs, ys))
         prog = np.full(4, np.nan)
         if env.clock.on:
             prog = ((env.clock.phase + FOOT_PHASE_OFFSETS) % 1.0 - DUTY_FACTOR) / (1 - DUTY_FACTOR)
@@ -53,9 +53,9 @@ for i in range(episodes):
     # the same swing over the three frames: progress rises
     same = (prg[:-2] < prg[1:-1]) & (prg[1:-1] < prg[2:])
     mid = same & (p >= 0.2) & (p < 0.7)
-    rows.append(np.stack([d2[mid], dfh[mid], dap[mid], p[mid]], 1))
+    rows.append(np.stack([d2[mid], dfh[mid], dap[mid]], 1))
 r = np.concatenate(rows)
-d2, dfh, dap = r[:, 0], r[:, 1], r[:, 2]
+d2, dfh, dap = r.T
 big = d2 > 0.3
 print(
     f"{cell}: {len(r)} mid-swing leg-frames; |second difference| p50/p90/p99 "

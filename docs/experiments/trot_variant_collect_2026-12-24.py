@@ -8,6 +8,7 @@ e.g.  ... 'shin_slope=0,edge_margin=0.04' --expert loco --terrain stairs_up,stai
 """
 
 import dataclasses
+import inspect
 import sys
 
 from tawbc_data import collect
@@ -20,8 +21,10 @@ for item in filter(None, sys.argv[1].split(",")):
     kind = type(getattr(TrotParams(), name))
     overrides[name] = (value.lower() in ("1", "true")) if kind is bool else kind(value)
 params = dataclasses.replace(TrotParams(), **overrides)
+# the constructor's defaults in order, with params replaced (pi_s's constructor passes it through)
+names = [n for n, p in inspect.signature(LocoExpert.__init__).parameters.items() if p.default is not p.empty]
 defaults = list(LocoExpert.__init__.__defaults__)
-defaults[-1] = params  # the last keyword default is params
+defaults[names.index("params")] = params
 LocoExpert.__init__.__defaults__ = tuple(defaults)
 print(f"trot overrides: {overrides}", flush=True)
 sys.exit(collect.main(sys.argv[2:]))
