@@ -97,6 +97,8 @@ class EpisodeLog:
     fell: bool = False
     stopped: bool = False  # ended by run_episode's ``stop`` condition
     end_pos: np.ndarray | None = None  # the base position after the last step
+    seed: int | None = None  # the seed env.reset got
+    physics: dict = field(default_factory=dict)  # the episode's randomised friction, payload, motor strength
 
     def record(self, info: dict) -> None:
         self.base_pos.append(info["base_pos"])
@@ -141,7 +143,7 @@ def run_episode(
     metadata says ``finished``: stopped without a fall); ``max_steps`` ends it early."""
     obs, info = env.reset(seed=seed, options=reset_options)
     policy.reset(1)
-    log = EpisodeLog()
+    log = EpisodeLog(seed=seed, physics=dict(env.physics_params))
     capacity = min(max_steps or env.max_steps, env.max_steps)
     logging = live is not None or writer is not None
     buf = EpisodeBuffer(log_features(env.config.exteroception), capacity) if logging else None
@@ -182,6 +184,13 @@ def cell_metrics(logs: list[EpisodeLog]) -> dict[str, float]:
         "falls": falls,
         "success_ci95": list(M.success_interval(len(logs) - falls, len(logs))),
     }
+
+
+def fallen_episodes(logs: list[EpisodeLog]) -> list[dict]:
+    """Each fallen episode's seed, frames and randomised physics (on the hardest cells most falls
+    come with the lowest frictions). tawbc-eval's episode seeds are ``--seed`` + 1000 x level +
+    index, so ``--levels L --episodes 1 --seed S-1000L`` replays the episode of seed S."""
+    return [{"seed": lg.seed, "frames": len(lg.command), **lg.physics} for lg in logs if lg.fell]
 
 
 def _arm_geoms(model: mujoco.MjModel) -> np.ndarray:
@@ -287,7 +296,7 @@ STEER_YAW_GAIN, STEER_Y_GAIN, STEER_MAX = 1.5, 0.5, 0.5  # the scripted operator
 
 def _sub_log(log: EpisodeLog, start: int, stop: int) -> EpisodeLog:
     """Frames [start, stop) of an episode; the fall, if any, belongs to the part it ended in."""
-    out = EpisodeLog(fell=log.fell and stop >= len(log.command), stopped=log.stopped)
+    out = EpisodeLog(fell=log.fell and stop >= len(log.command), stopped=log.stopped, seed=log.seed, physics=log.physics)
     for f in dataclasses.fields(EpisodeLog):
         if f.type == "list":
             setattr(out, f.name, getattr(log, f.name)[start:stop])
@@ -372,7 +381,8 @@ def _stopped_by(by_level: dict) -> str:
     m = by_level[str(stop)]
     why = []
     if not m["success"] > M.TRAVERSE_SUCCESS:
-        why.append(f"{m['falls']} of {m['episodes']} fell")
+        frictions = ", ".join(f"{f['friction']:.2f}" for f in m.get("fallen", []) if "friction" in f)
+        why.append(f"{m['falls']} of {m['episodes']} fell" + (f" (friction {frictions})" if frictions else ""))
     if not m["E_v"] <= M.TRAVERSE_E_V:
         why.append(f"E_v {m['E_v']:.3f}")
     return f"level {stop}: " + ", ".join(why)
@@ -533,7 +543,7 @@ def main(argv: list[str] | None = None) -> int:
                     seed = args.seed + 1000 * level + i
                     logs.append(run_episode(env, policy, seed, live, episodes_done + i, writer, {"suite": args.suite}))
                 episodes_done += len(logs)
-                m = cell_metrics(logs)
+                m = {**cell_metrics(logs), "fallen": fallen_episodes(logs)}
                 results["cells"][terrain][str(level)] = m
                 done += 1
                 print(

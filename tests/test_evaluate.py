@@ -9,7 +9,8 @@ import pytest
 
 from tawbc_data.dataset import features as F
 from tawbc_data.dataset import reach_tests
-from tawbc_data.evaluate import _markdown, main
+from tawbc_data.evaluate import _markdown, fallen_episodes, main, run_episode
+from tawbc_data.sim.env import B2Z1Env, EnvConfig
 
 
 @pytest.mark.slow
@@ -106,12 +107,38 @@ def test_markdown_names_the_falls_and_what_stops_l_ter():
                 "episodes": episodes, "falls": falls, "success_ci95": [0.76, 0.99]}  # fmt: skip
 
     results = {"policy": "loco", "seed": 1, "episodes": 20, "cells": {
-        "stairs_up": {"0": cell(1.0, 0, 0.05), "1": cell(0.95, 1, 0.06), "2": cell(1.0, 0, 0.05)},
+        "stairs_up": {"0": cell(1.0, 0, 0.05), "1": {**cell(0.95, 1, 0.06), "fallen": [{"seed": 9, "friction": 0.4512}]},
+                      "2": cell(1.0, 0, 0.05)},
         "steps": {"0": cell(1.0, 0, 0.05), "1": cell(1.0, 0, 0.104)},
         "flat": {"0": cell(1.0, 0, 0.05)},
     }, "l_ter": {"stairs_up": 0, "steps": 0, "flat": 0}}  # fmt: skip
     md = _markdown(results)
     assert "| stairs_up | 1 | 0.060 | 0.050 | 0.030 | 0.100 | 0.95 | 1 of 20 | 0.76-0.99 |" in md
-    assert "| stairs_up | 0 | level 1: 1 of 20 fell |" in md
+    assert "| stairs_up | 0 | level 1: 1 of 20 fell (friction 0.45) |" in md
     assert "| steps | 0 | level 1: E_v 0.104 |" in md
     assert "| flat | 0 | - |" in md
+
+
+class _Policy:
+    """Zero actions (the default posture) or, with ``flail``, full-scale targets switching every 10 steps."""
+
+    name = "scripted"
+
+    def __init__(self, flail: bool):
+        self.flail, self.t = flail, 0
+
+    def reset(self, n):
+        self.t = 0
+
+    def act(self, obs, infos):
+        self.t += 1
+        a = np.full((1, 12), 4.0 * (1 if (self.t // 10) % 2 else -1) * self.flail, np.float32)
+        return a, np.ones_like(a)
+
+
+def test_fallen_episodes_name_their_seed_and_physics():
+    env = B2Z1Env(EnvConfig(terrain="flat", level=0, episode_length_s=0.5))
+    logs = [run_episode(env, _Policy(flail=True), 3), run_episode(env, _Policy(flail=False), 4)]
+    assert [lg.fell for lg in logs] == [True, False] and len(logs[0].command) < env.max_steps
+    env.reset(seed=3)
+    assert fallen_episodes(logs) == [{"seed": 3, "frames": len(logs[0].command), **env.physics_params}]
