@@ -381,7 +381,7 @@ def _stopped_by(by_level: dict) -> str:
     m = by_level[str(stop)]
     why = []
     if not m["success"] > M.TRAVERSE_SUCCESS:
-        frictions = ", ".join(f"{f['friction']:.2f}" for f in m.get("fallen", []) if "friction" in f)
+        frictions = ", ".join(f"{f['friction']:.2f}" for f in m.get("fallen", []))
         why.append(f"{m['falls']} of {m['episodes']} fell" + (f" (friction {frictions})" if frictions else ""))
     if not m["E_v"] <= M.TRAVERSE_E_V:
         why.append(f"E_v {m['E_v']:.3f}")
