@@ -48,6 +48,12 @@ def build_parser() -> argparse.ArgumentParser:
         choices=ACTOR_LATENTS,
         help="latent the actor is trained on: privileged (z^p, ROA as in Deep WBC) or deployed (z_hat from the history)",
     )
+    p.add_argument(
+        "--actor-hidden",
+        default=",".join(map(str, StudentConfig.actor_hidden)),
+        metavar="W1,W2,...",
+        help="widths of the actor MLP's hidden layers (default %(default)s)",
+    )
     p.add_argument("--epochs", type=int, default=TrainConfig.epochs, help="offline epochs")
     p.add_argument("--round-epochs", type=int, default=TrainConfig.round_epochs, help="epochs per DAgger round")
     p.add_argument("--batch-size", type=int, default=TrainConfig.batch_size)
@@ -107,10 +113,23 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+def parse_widths(text: str) -> tuple[int, ...]:
+    """'1024,512' -> (1024, 512): the hidden layer widths of an MLP."""
+    try:
+        widths = tuple(int(w) for w in text.split(","))
+    except ValueError:
+        raise ValueError(f"--actor-hidden {text!r} is invalid; allowed: layer widths joined by commas, e.g. 512,256,128") from None
+    if not widths or min(widths) < 1:
+        raise ValueError(f"--actor-hidden {text!r} is invalid; allowed: layer widths >= 1 joined by commas")
+    return widths
+
+
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
-        student_cfg = StudentConfig(terrain=args.terrain_encoder, privileged=args.privileged)
+        student_cfg = StudentConfig(
+            terrain=args.terrain_encoder, privileged=args.privileged, actor_hidden=parse_widths(args.actor_hidden)
+        )
         train_cfg = TrainConfig(
             epochs=args.epochs,
             round_epochs=args.round_epochs,

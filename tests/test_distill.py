@@ -351,7 +351,20 @@ BAD_OPTIONS = [
     ("--dagger-terrain", "0", "--dagger-terrain: terrain '0' is unknown"),
     ("--eval-terrain", "0", "--eval-terrain: terrain '0' is unknown"),
     ("--dagger-standing-share", "1.5", "--dagger-standing-share 1.5 is out of range"),
+    ("--actor-hidden", "64,x", "--actor-hidden '64,x' is invalid"),
+    ("--actor-hidden", "64,0", "--actor-hidden '64,0' is invalid"),
 ]
+
+
+def test_the_actor_width_is_kept_by_the_run_and_checked_on_resume(small_dataset, tmp_path):
+    from distill.policy import load_student
+
+    out = tmp_path / "wide"
+    args = ["--dataset", str(small_dataset), "--out", str(out), "--epochs", "1", "--eval-episodes", "0"]
+    assert distill_main([*args, "--actor-hidden", "48,24"]) == 0
+    linear = [m for m in load_student(out).actor if isinstance(m, torch.nn.Linear)]
+    assert [m.out_features for m in linear] == [48, 24, 12]
+    assert distill_main([*args, "--resume"]) == 1  # the default width is another setting
 
 
 @pytest.mark.parametrize(("option", "value", "message"), BAD_OPTIONS)
