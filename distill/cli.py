@@ -118,7 +118,8 @@ def parse_widths(text: str) -> tuple[int, ...]:
     try:
         widths = tuple(int(w) for w in text.split(","))
     except ValueError:
-        raise ValueError(f"--actor-hidden {text!r} is invalid; allowed: layer widths joined by commas, e.g. 512,256,128") from None
+        allowed = "layer widths joined by commas, e.g. 512,256,128"
+        raise ValueError(f"--actor-hidden {text!r} is invalid; allowed: {allowed}") from None
     if not widths or min(widths) < 1:
         raise ValueError(f"--actor-hidden {text!r} is invalid; allowed: layer widths >= 1 joined by commas")
     return widths
