@@ -114,15 +114,12 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def parse_widths(text: str) -> tuple[int, ...]:
-    """'1024,512' -> (1024, 512): the hidden layer widths of an MLP."""
+    """'1024,512' -> (1024, 512): the hidden layer widths of an MLP (StudentConfig checks their range)."""
     try:
-        widths = tuple(int(w) for w in text.split(","))
+        return tuple(int(w) for w in text.split(","))
     except ValueError:
         allowed = "layer widths joined by commas, e.g. 512,256,128"
         raise ValueError(f"--actor-hidden {text!r} is invalid; allowed: {allowed}") from None
-    if not widths or min(widths) < 1:
-        raise ValueError(f"--actor-hidden {text!r} is invalid; allowed: layer widths >= 1 joined by commas")
-    return widths
 
 
 def main(argv: list[str] | None = None) -> int:

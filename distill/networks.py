@@ -61,7 +61,7 @@ class StudentConfig:
         if self.conv_kernel < 1 or self.conv_kernel % 2 == 0:
             raise ValueError(f"conv_kernel {self.conv_kernel} is invalid; allowed: an odd integer >= 1")
         for name in ("foot_hidden", "flat_hidden", "adapt_hidden", "priv_hidden", "actor_hidden"):
-            if any(int(w) < 1 for w in getattr(self, name)):
+            if any(w < 1 for w in getattr(self, name)):
                 raise ValueError(f"{name} {getattr(self, name)} is invalid; allowed: layer widths >= 1")
 
     @property

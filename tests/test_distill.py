@@ -352,7 +352,7 @@ BAD_OPTIONS = [
     ("--eval-terrain", "0", "--eval-terrain: terrain '0' is unknown"),
     ("--dagger-standing-share", "1.5", "--dagger-standing-share 1.5 is out of range"),
     ("--actor-hidden", "64,x", "--actor-hidden '64,x' is invalid"),
-    ("--actor-hidden", "64,0", "--actor-hidden '64,0' is invalid"),
+    ("--actor-hidden", "64,0", "actor_hidden (64, 0) is invalid"),
 ]
 
 
