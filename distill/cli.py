@@ -20,6 +20,7 @@ from tawbc_data.collect import parse_levels, parse_terrain
 from tawbc_data.dataset import DatasetError
 from tawbc_data.dataset.meta import atomic_write_json
 from tawbc_data.sim.commands import GOAL_MODES, STANDING_SHARE
+from tawbc_data.sim.env import GATE_RULES
 
 DAGGER_DIR = "dagger"
 
@@ -41,6 +42,13 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument(
         "--labels", default="gated", choices=("gated", "wbc", "loco"), help="gated KL (ours) or one expert for all (ablation e)"
+    )
+    p.add_argument(
+        "--gate",
+        default="paper",
+        choices=GATE_RULES,
+        help="rule of I(s) for the gated labels and the DAgger mixing: paper (quasi-level ground or a standing command) "
+        "or terrain (quasi-level ground alone: pi_l labels standing on the stairs, slopes and steps)",
     )
     p.add_argument(
         "--actor-latent",
@@ -134,6 +142,7 @@ def main(argv: list[str] | None = None) -> int:
             batch_size=args.batch_size,
             lr=args.lr,
             labels=args.labels,
+            gate=args.gate,
             actor_latent=args.actor_latent,
             weight_decay=args.weight_decay,
             keep_best_epoch=args.keep_best_epoch,
@@ -204,7 +213,12 @@ def run_distill(args, student_cfg: StudentConfig, train_cfg: TrainConfig, eval_l
         return bar, on_epoch
 
     sources = list(datasets)
-    data = DistillData.from_paths(sources, student_cfg.history, student_cfg.exteroception, student_cfg.privileged)
+
+    def load_data(paths: list) -> DistillData:
+        cfg = student_cfg
+        return DistillData.from_paths(paths, cfg.history, cfg.exteroception, cfg.privileged, train_cfg.gate)
+
+    data = load_data(sources)
     train_idx, val_idx = data.episode_split(train_cfg.val_fraction, train_cfg.seed)
     log(
         f"offline data: {len(data)} frames ({len(train_idx)} train, {len(val_idx)} validation) "
@@ -224,7 +238,7 @@ def run_distill(args, student_cfg: StudentConfig, train_cfg: TrainConfig, eval_l
             continue
         beta = args.beta * args.beta_decay ** (r - 1)
         _collect_round(args, run, r, beta, dagger)
-        data = DistillData.from_paths([*sources, dagger], student_cfg.history, student_cfg.exteroception, student_cfg.privileged)
+        data = load_data([*sources, dagger])
         train_idx, val_idx = data.episode_split(train_cfg.val_fraction, train_cfg.seed)
         student = load_student(run.round_dir(r - 1)).train()  # warm start, normalisation kept from round 0
         bar, on_epoch = progress(r, train_cfg.round_epochs)
@@ -267,6 +281,7 @@ def _collect_round(args, run: Run, r: int, beta: float, dagger: Path) -> None:
         goal_sampling=args.goal_sampling,
         beta=beta,
         standing_share=args.dagger_standing_share,
+        gate=run.train_cfg.gate,
     )
     log(f"round {r}: {todo} DAgger episodes, beta {beta:.3f}")
     collect(

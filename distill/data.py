@@ -1,5 +1,8 @@
 """Training tensors from collected datasets: inputs, both experts' labels, the gate, masks.
 
+The gate I(s) of each frame comes from its logged terrain type and base command by the
+chosen rule (``sim.env.GATE_RULES``; the paper's one reproduces the gate the env logs).
+
 Frames within ``FALL_MARGIN_S`` of the end of an episode that ended in a fall get weight 0:
 once a fall is under way no action recovers it, and the experts' labels there would teach
 noise. Episodes, not frames, are split into training and validation.
@@ -17,12 +20,14 @@ import torch
 from distill.networks import PRIVILEGED
 from tawbc_data.dataset import DatasetError, Frames, load
 from tawbc_data.dataset import features as F
+from tawbc_data.sim.env import frame_gate
 
 FALL_MARGIN_S = 0.5
 COLUMNS = (
     F.OBS_STATE,
     F.OBS_EXTERO,
-    F.GATE,
+    F.TERRAIN_TYPE,
+    F.BASE_COMMAND,
     F.PHYSICS,
     F.TERMINATED,
     F.LABEL_MEAN["wbc"],
@@ -48,7 +53,7 @@ class Batch:
 class DistillData:
     """All frames of the given datasets as tensors, indexable by frame."""
 
-    def __init__(self, frames: Frames, history: int, privileged: str = "physics"):
+    def __init__(self, frames: Frames, history: int, privileged: str = "physics", gate: str = "paper"):
         self.frames = frames
         c = frames.columns
         t = lambda name: torch.tensor(np.asarray(c[name], dtype=np.float32))  # noqa: E731  (a writable copy)
@@ -61,14 +66,19 @@ class DistillData:
         # h_t is gathered per batch from the frame rows (as Frames.history builds it), not stored H times
         self.history_length = history
         self.first_row = torch.from_numpy(np.repeat(frames.episode_start, frames.episode_length))
-        self.gate = t(F.GATE).reshape(-1)
+        self.gate = torch.from_numpy(frame_gate(c[F.TERRAIN_TYPE], c[F.BASE_COMMAND], gate).astype(np.float32))
         self.wbc = (t(F.LABEL_MEAN["wbc"]), t(F.LABEL_STD["wbc"]))
         self.loco = (t(F.LABEL_MEAN["loco"]), t(F.LABEL_STD["loco"]))
         self.weight = torch.from_numpy(fall_mask(frames).astype(np.float32))
 
     @classmethod
     def from_paths(
-        cls, paths: list[str | Path], history: int, exteroception: str = "rings", privileged: str = "physics"
+        cls,
+        paths: list[str | Path],
+        history: int,
+        exteroception: str = "rings",
+        privileged: str = "physics",
+        gate: str = "paper",
     ) -> DistillData:
         """Every frame under ``paths``; each episode's exteroception must be the student's
         (the foot rings and the base grid have the same width, so nothing else would tell)."""
@@ -80,7 +90,7 @@ class DistillData:
                     f"{e.get('exteroception')!r}, this student reads {exteroception!r}; collect with "
                     f"tawbc-collect --exteroception {exteroception}"
                 )
-        return cls(frames, history, privileged)
+        return cls(frames, history, privileged, gate)
 
     def __len__(self) -> int:
         return len(self.proprio)

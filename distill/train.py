@@ -30,6 +30,7 @@ from distill.loss import LABEL_MODES, distill_loss, gated_target, gaussian_kl, r
 from distill.networks import Student, StudentConfig
 from distill.policy import MODEL_FILE, RUN_FILE, StudentPolicy, save_student
 from tawbc_data.dataset.meta import atomic_write_json
+from tawbc_data.sim.env import GATE_RULES
 
 # What the actor sees in training. "privileged": z^p, as ROA trains its actor (Deep WBC); the
 # history reaches the actor only through the estimate of z^p, so only what the privileged state
@@ -49,6 +50,7 @@ class TrainConfig:
     roa_reg: float = 0.1  # lambda of the z^p regularisation
     val_fraction: float = 0.1
     labels: str = "gated"  # or "wbc" / "loco": one expert labels everything (ablation e)
+    gate: str = "paper"  # the rule of I(s) for the gated labels and the DAgger mixing (sim.env.GATE_RULES)
     actor_latent: str = "privileged"  # the latent the actor is trained on (ACTOR_LATENTS)
     weight_decay: float = 0.0  # AdamW's decoupled decay of the weight matrices (biases and log-std exempt)
     keep_best_epoch: bool = False  # end each fit on the epoch of lowest validation KL (deployed), not the last
@@ -60,6 +62,8 @@ class TrainConfig:
             raise ValueError(f"actor_latent {self.actor_latent!r} is unknown; allowed: {', '.join(ACTOR_LATENTS)}")
         if self.labels not in LABEL_MODES:
             raise ValueError(f"labels {self.labels!r} is unknown; allowed: {', '.join(LABEL_MODES)}")
+        if self.gate not in GATE_RULES:
+            raise ValueError(f"gate rule {self.gate!r} is unknown; allowed: {', '.join(GATE_RULES)}")
         for name in ("epochs", "batch_size", "threads"):
             if getattr(self, name) < 1:
                 raise ValueError(f"{name} {getattr(self, name)} is out of range; allowed: >= 1")

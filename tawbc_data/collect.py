@@ -35,11 +35,11 @@ from tawbc_data.dataset.meta import PER_EPISODE_ENV_KEYS, DatasetError
 from tawbc_data.experts import POLICY_NAMES, is_policy_spec, load_policy, make_policy, policy_exteroception
 from tawbc_data.experts.protocol import batch_obs
 from tawbc_data.sim.commands import GOAL_MODES, STANDING_SHARE
-from tawbc_data.sim.env import B2Z1Env, EnvConfig
+from tawbc_data.sim.env import GATE_RULES, B2Z1Env, EnvConfig, gate_rule
 from tawbc_data.sim.mjcf import CONTROL_DT, mjcf_hash
 from tawbc_data.sim.observation import EXTERO_MODES
 from tawbc_data.sim.replay import course_meta
-from tawbc_data.sim.terrain import NUM_LEVELS, TERRAIN_TYPES
+from tawbc_data.sim.terrain import NUM_LEVELS, QUASI_LEVEL_TYPES, TERRAIN_TYPES
 
 LABELLERS = ("wbc", "loco")  # pi_s and pi_l label every frame
 # The EE goals each expert was trained with (the paper: FCP sphere for pi_s, FK of random
@@ -79,6 +79,7 @@ class CollectConfig:
     goal_sampling: str | None = None  # None: the driver's (GOAL_SAMPLING); "base" for ablation d
     standing_share: float = STANDING_SHARE  # of the base commands: standing (more standing reach data when higher)
     beta: float = 0.0  # DAgger: per step, the gated expert's mean replaces the driver's with this probability
+    gate: str = "paper"  # the rule that picks the gated expert (sim.env.GATE_RULES)
 
     def __post_init__(self):
         if not is_policy_spec(self.driver):
@@ -87,6 +88,8 @@ class CollectConfig:
             )
         if not 0.0 <= self.beta <= 1.0:
             raise ValueError(f"beta {self.beta} is out of range; allowed: 0 to 1")
+        if self.gate not in GATE_RULES:
+            raise ValueError(f"gate rule {self.gate!r} is unknown; allowed: {', '.join(GATE_RULES)}")
         parse_terrain(self.terrain)
         lo, hi = self.levels
         if not 0 <= lo <= hi < NUM_LEVELS:
@@ -129,6 +132,15 @@ class CollectConfig:
 
     def as_json(self) -> dict:
         return {**dataclasses.asdict(self), "levels": list(self.levels)}
+
+
+def with_defaults(stored: dict | None) -> dict | None:
+    """A dataset's stored collect settings, with those added since it was written at their
+    defaults (what it was collected with), so that --resume compares like with like."""
+    if not isinstance(stored, dict):
+        return stored
+    defaults = {f.name: f.default for f in dataclasses.fields(CollectConfig) if f.default is not dataclasses.MISSING}
+    return {**defaults, **stored}
 
 
 @dataclass(frozen=True)
@@ -233,7 +245,8 @@ def run_episode(config: CollectConfig, spec: EpisodeSpec) -> EpisodeResult:
         labels = {name: p.act(batch, [info]) for name, p in experts.items()}
         mean = labels[config.driver][0][0] if config.driver in labels else driver.act(batch, [info])[0][0]
         if config.beta > 0 and mix_rng.random() < config.beta:  # DAgger mixing: the gated expert acts
-            mean = labels["wbc" if info["gate"] else "loco"][0][0]
+            quasi_level = info["terrain_type"] in QUASI_LEVEL_TYPES
+            mean = labels["wbc" if gate_rule(quasi_level, env.base_command.standing, config.gate) else "loco"][0][0]
         eps = noise.step()
         frame = {**observed_state(obs, info, env), F.ACTION: mean + eps, F.ACTION_MEAN: mean, F.ACTION_NOISE: eps}
         for name, (m, s) in labels.items():
@@ -415,6 +428,13 @@ def build_parser() -> argparse.ArgumentParser:
         help="share of the steps on which the gated expert (pi_s where I(s) = 1, pi_l elsewhere) acts instead of the "
         "driver, as in a DAgger round (default 0; 1: the gated expert drives)",
     )
+    p.add_argument(
+        "--gate",
+        default="paper",
+        choices=GATE_RULES,
+        help="I(s) of the gated expert: 'paper' (quasi-level ground or a standing command) or 'terrain' (quasi-level "
+        "ground alone)",
+    )
     p.add_argument("--workers", type=int, default=1, help="local processes simulating episodes (default 1)")
     p.add_argument(
         "--ray", nargs="?", const="", default=None, metavar="ADDRESS", help="run on Ray: a local cluster on loopback, or ADDRESS"
@@ -454,6 +474,7 @@ def config_from_args(args: argparse.Namespace) -> CollectConfig:
         goal_sampling=args.goal_sampling,
         standing_share=args.standing_share,
         beta=args.beta,
+        gate=args.gate,
     )
 
 
@@ -482,7 +503,7 @@ def collect(
     runner = RayRunner(config, workers, ray_address or None) if ray_address is not None else LocalRunner(config, workers)
     try:
         with DatasetWriter(out, F.features(config.exteroception), meta) as writer:
-            if resume and writer.meta.get("collect") != meta["collect"]:
+            if resume and with_defaults(writer.meta.get("collect")) != meta["collect"]:
                 raise DatasetError(
                     f"{out / 'meta/tawbc.json'}: collected with {writer.meta.get('collect')}, not this run's settings; "
                     "--resume needs the same options"

@@ -10,9 +10,9 @@ import pytest
 from conftest import SMALL_RUN
 
 from tawbc_data.collect import CollectConfig, EpisodeSpec, collect, main, plan_episode
+from tawbc_data.dataset import DatasetError, load
 from tawbc_data.dataset import features as F
-from tawbc_data.dataset import load
-from tawbc_data.sim.env import B2Z1Env
+from tawbc_data.sim.env import B2Z1Env, frame_gate
 from tawbc_data.sim.terrain import TERRAIN_TYPES
 
 
@@ -37,20 +37,32 @@ def test_frames_hold_the_driver_action_noise_and_both_labels(small_dataset):
     np.testing.assert_allclose(last, fr[F.ACTION][: fr.episode_length[0] - 1], atol=1e-6)
 
 
-def test_with_beta_one_the_gated_expert_drives(tmp_path, capsys):
-    """pi_l drives, but with beta 1 every applied mean is the gated expert's label: pi_s's under
-    a standing command (I(s) = 1 on any ground), pi_l's while walking on the stairs."""
+@pytest.mark.parametrize("rule", ["paper", "terrain"])
+def test_with_beta_one_the_gated_expert_drives(rule, tmp_path, capsys):
+    """pi_l drives, but with beta 1 every applied mean is the gated expert's label. By the
+    paper's rule that is pi_s's under a standing command (I(s) = 1 on any ground) and pi_l's
+    while walking on the stairs; by the terrain rule pi_l's wherever the ground is not flat."""
     assert main(["--expert", "loco", "--terrain", "stairs_up", "--levels", "3", "--seed", "5", "--episode-seconds", "11",
-                 "--episodes", "1", "--standing-share", "0.5", "--beta", "1", "--out", str(tmp_path / "ds")]) == 0  # fmt: skip
+                 "--episodes", "1", "--standing-share", "0.5", "--beta", "1", "--gate", rule,
+                 "--out", str(tmp_path / "ds")]) == 0  # fmt: skip
     fr = load(tmp_path / "ds")
-    gate = np.asarray(fr[F.GATE]).reshape(-1) == 1
-    assert gate.any() and (~gate).any()  # both experts drove
-    np.testing.assert_array_equal(fr[F.ACTION_MEAN][gate], fr[F.LABEL_MEAN["wbc"]][gate])
-    np.testing.assert_array_equal(fr[F.ACTION_MEAN][~gate], fr[F.LABEL_MEAN["loco"]][~gate])
-    assert np.abs(fr[F.ACTION_MEAN][gate] - fr[F.LABEL_MEAN["loco"]][gate]).max() > 0.01
+    logged = np.asarray(fr[F.GATE]).reshape(-1) == 1  # the env logs the paper's I(s) under either rule
+    flat = np.asarray(fr[F.TERRAIN_TYPE]).reshape(-1) == TERRAIN_TYPES.index("flat")
+    wbc, loco = np.asarray(fr[F.LABEL_MEAN["wbc"]]), np.asarray(fr[F.LABEL_MEAN["loco"]])
+    gate = logged if rule == "paper" else flat
+    np.testing.assert_array_equal(fr[F.ACTION_MEAN][gate], wbc[gate])
+    np.testing.assert_array_equal(fr[F.ACTION_MEAN][~gate], loco[~gate])
+    differ = logged & ~flat  # standing on the stairs: where the rules part, and so do the labels
+    assert differ.any() and (~logged).any()
+    assert np.abs(wbc[differ] - loco[differ]).max() > 0.01
+    # the gate the trainer derives from the logged terrain and command: the one that drove
+    np.testing.assert_array_equal(frame_gate(fr[F.TERRAIN_TYPE], fr[F.BASE_COMMAND], rule), gate)
+    assert json.loads((tmp_path / "ds" / "meta" / "tawbc.json").read_text())["collect"]["gate"] == rule
     assert main(["--expert", "loco", "--episodes", "1", "--beta", "1.5", "--out", str(tmp_path / "x")]) == 2
     assert "beta 1.5 is out of range" in capsys.readouterr().err
     assert not (tmp_path / "x").exists()
+    with pytest.raises(ValueError, match="gate rule 'stairs' is unknown"):
+        CollectConfig(driver="loco", gate="stairs")
 
 
 def test_a_frame_restores_from_its_simulator_state(small_dataset):
@@ -112,6 +124,20 @@ def test_a_dataset_from_before_the_standing_share_moved_to_the_episodes_resumes(
     meta_path.write_text(json.dumps(meta))
     assert collect(config, tmp_path / "ds", episodes=2, resume=True, progress=False)["new_episodes"] == 1
     assert [e["standing_share"] for e in load(tmp_path / "ds").episode_meta] == [config.standing_share] * 2
+
+
+def test_a_dataset_from_before_the_gate_rule_resumes(tmp_path):
+    """Settings added since a dataset was written count at their defaults, which it was collected with."""
+    config = CollectConfig(driver="wbc", **SMALL_RUN)
+    collect(config, tmp_path / "ds", episodes=1, progress=False)
+    meta_path = tmp_path / "ds" / "meta" / "tawbc.json"
+    meta = json.loads(meta_path.read_text())
+    del meta["collect"]["gate"]  # as the earlier version wrote it
+    meta_path.write_text(json.dumps(meta))
+    assert collect(config, tmp_path / "ds", episodes=2, resume=True, progress=False)["new_episodes"] == 1
+    other = CollectConfig(driver="wbc", gate="terrain", **SMALL_RUN)
+    with pytest.raises(DatasetError, match="--resume needs the same options"):
+        collect(other, tmp_path / "ds", episodes=3, resume=True, progress=False)
 
 
 def test_cli_errors(tmp_path, small_dataset, capsys):

@@ -13,7 +13,7 @@ import tawbc_data  # noqa: F401  (registers the env)
 from tawbc_data.sim import mjcf
 from tawbc_data.sim import robot as R
 from tawbc_data.sim.commands import GOAL_MODES, BaseCommand
-from tawbc_data.sim.env import FRICTION_RANGE, MOTOR_STRENGTH_RANGE, PAYLOAD_RANGE, B2Z1Env, EnvConfig
+from tawbc_data.sim.env import FRICTION_RANGE, MOTOR_STRENGTH_RANGE, PAYLOAD_RANGE, B2Z1Env, EnvConfig, frame_gate
 from tawbc_data.sim.gait import phase_from_signal
 from tawbc_data.sim.observation import PROPRIO_DIM, PROPRIO_SLICES
 from tawbc_data.sim.rewards import REWARD_WEIGHTS
@@ -132,6 +132,16 @@ def test_gate_is_one_on_quasi_level_ground_or_when_standing():
     flat.reset(seed=0)
     flat.set_base_command(BaseCommand(0.5, 0.2))
     assert flat.gate == 1
+
+
+def test_the_gate_rules_of_logged_frames():
+    flat, stairs, slope = (TERRAIN_TYPES.index(t) for t in ("flat", "stairs_up", "slope_up"))
+    terrain = np.array([[flat], [flat], [stairs], [stairs], [slope]])
+    command = np.array([[0.3, 0.0], [0.0, 0.0], [0.0, 0.0], [0.3, 0.0], [0.0, 0.1]], np.float32)
+    assert frame_gate(terrain, command, "paper").tolist() == [True, True, True, False, False]
+    assert frame_gate(terrain, command, "terrain").tolist() == [True, True, False, False, False]
+    with pytest.raises(ValueError, match="gate rule 'x' is unknown"):
+        frame_gate(terrain, command, "x")
 
 
 def test_a_fall_terminates_the_episode():

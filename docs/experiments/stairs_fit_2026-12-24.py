@@ -37,7 +37,7 @@ from tawbc_data.sim.terrain import TERRAIN_TYPES
 CONTACT, CLOCK = PROPRIO_SLICES["foot_contact"], PROPRIO_SLICES["gait_clock"]
 run, paths = sys.argv[1], sys.argv[2:]
 student = load_student(run)
-frames = load(paths, (*COLUMNS, F.TERRAIN_TYPE, F.TERRAIN_LEVEL))
+frames = load(paths, (*COLUMNS, F.TERRAIN_LEVEL))
 data = DistillData(frames, student.cfg.history, student.cfg.privileged)
 train_idx, val_idx = data.episode_split(TrainConfig().val_fraction, TrainConfig().seed)
 ttype = np.asarray(frames[F.TERRAIN_TYPE]).reshape(-1)

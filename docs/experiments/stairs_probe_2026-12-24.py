@@ -178,7 +178,7 @@ def specialist(run: str, epochs: int, paths: list[str]) -> None:
     base = load_student(run)
     history = int(os.environ.get("H", base.cfg.history))
     extra = {k: tuple(v) if isinstance(v, list) else v for k, v in json.loads(os.environ.get("CFG", "{}")).items()}
-    fr = load(paths, (*COLUMNS, F.TERRAIN_TYPE, F.TERRAIN_LEVEL))
+    fr = load(paths, (*COLUMNS, F.TERRAIN_LEVEL))
     data = DistillData(fr, history, base.cfg.privileged)
     cfg = TrainConfig()
     train_idx, val_idx = data.episode_split(cfg.val_fraction, cfg.seed)

@@ -83,6 +83,11 @@ class BaseCommand:
     def standing(self) -> bool:
         return self.v_x == 0.0 and self.yaw_rate == 0.0
 
+    @staticmethod
+    def standing_rows(commands: np.ndarray) -> np.ndarray:
+        """Which rows of logged base commands ``(..., 2)`` (v_x, yaw rate) are standing ones."""
+        return np.all(np.asarray(commands) == 0.0, axis=-1)
+
     def as_array(self) -> np.ndarray:
         return np.array([self.v_x, self.yaw_rate])
 

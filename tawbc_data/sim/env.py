@@ -529,8 +529,8 @@ class B2Z1Env(gym.Env):
 
     @property
     def gate(self) -> int:
-        """I(s): 1 on quasi-level terrain or under a standing base command."""
-        return int(self.terrain_type in QUASI_LEVEL_TYPES or self.base_command.standing)
+        """I(s): 1 on quasi-level terrain or under a standing base command (the paper's rule)."""
+        return int(gate_rule(self.terrain_type in QUASI_LEVEL_TYPES, self.base_command.standing))
 
     def _fell(self) -> bool:
         return bool(self._trunk_contact or abs(self.rpy[0]) > ROLL_LIMIT or abs(self.rpy[1]) > PITCH_LIMIT)
@@ -599,4 +599,28 @@ class B2Z1Env(gym.Env):
         }
 
 
-__all__ = ["B2Z1Env", "EnvConfig"]
+# which expert labels a frame in the terrain-gated KL: I(s) = 1 (pi_s) or 0 (pi_l).
+# "paper": quasi-level ground or a standing base command, the paper's indicator and what the env
+# logs as the gate; "terrain": quasi-level ground alone, so that pi_l labels standing on the
+# stairs, slopes and steps too (an experiment on the paper's rule, docs/RESULTS.md, thirty-second
+# session). Frames log the terrain type and the base command, so any rule applies to any dataset.
+GATE_RULES = ("paper", "terrain")
+
+
+def gate_rule(quasi_level, standing, rule: str = "paper"):
+    """I(s) from whether the ground is quasi-level and the base command standing: bools, or
+    bool arrays of frames (then a bool array)."""
+    if rule == "paper":
+        return quasi_level | standing
+    if rule == "terrain":
+        return quasi_level
+    raise ValueError(f"gate rule {rule!r} is unknown; allowed: {', '.join(GATE_RULES)}")
+
+
+def frame_gate(terrain_type: np.ndarray, base_command: np.ndarray, rule: str = "paper") -> np.ndarray:
+    """I(s) of logged frames, (N,) bool, from their terrain type indices and base commands."""
+    quasi_level = np.isin(np.asarray(terrain_type).reshape(-1), [TERRAIN_TYPES.index(t) for t in QUASI_LEVEL_TYPES])
+    return gate_rule(quasi_level, BaseCommand.standing_rows(np.asarray(base_command).reshape(-1, 2)), rule)
+
+
+__all__ = ["GATE_RULES", "B2Z1Env", "EnvConfig", "frame_gate", "gate_rule"]
