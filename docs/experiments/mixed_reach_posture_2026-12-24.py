@@ -53,5 +53,8 @@ for name in policies:
                 if term or trunc:
                     break
             pitch.append(np.ptp(pitches))
-        print(f"{name} | {where}: |a - pi_s| {np.mean(d_wbc):.3f}  |a - pi_l| {np.mean(d_loco):.3f}  "
-              f"pitch range {np.mean(pitch):.3f}", flush=True)
+        print(
+            f"{name} | {where}: |a - pi_s| {np.mean(d_wbc):.3f}  |a - pi_l| {np.mean(d_loco):.3f}  "
+            f"pitch range {np.mean(pitch):.3f}",
+            flush=True,
+        )
