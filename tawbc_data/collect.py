@@ -35,11 +35,11 @@ from tawbc_data.dataset.meta import PER_EPISODE_ENV_KEYS, DatasetError
 from tawbc_data.experts import POLICY_NAMES, is_policy_spec, load_policy, make_policy, policy_exteroception
 from tawbc_data.experts.protocol import batch_obs
 from tawbc_data.sim.commands import GOAL_MODES, STANDING_SHARE
-from tawbc_data.sim.env import GATE_RULES, B2Z1Env, EnvConfig, gate_rule
+from tawbc_data.sim.env import GATE_RULES, B2Z1Env, EnvConfig
 from tawbc_data.sim.mjcf import CONTROL_DT, mjcf_hash
 from tawbc_data.sim.observation import EXTERO_MODES
 from tawbc_data.sim.replay import course_meta
-from tawbc_data.sim.terrain import NUM_LEVELS, QUASI_LEVEL_TYPES, TERRAIN_TYPES
+from tawbc_data.sim.terrain import NUM_LEVELS, TERRAIN_TYPES
 
 LABELLERS = ("wbc", "loco")  # pi_s and pi_l label every frame
 # The EE goals each expert was trained with (the paper: FCP sphere for pi_s, FK of random
@@ -245,8 +245,7 @@ def run_episode(config: CollectConfig, spec: EpisodeSpec) -> EpisodeResult:
         labels = {name: p.act(batch, [info]) for name, p in experts.items()}
         mean = labels[config.driver][0][0] if config.driver in labels else driver.act(batch, [info])[0][0]
         if config.beta > 0 and mix_rng.random() < config.beta:  # DAgger mixing: the gated expert acts
-            quasi_level = info["terrain_type"] in QUASI_LEVEL_TYPES
-            mean = labels["wbc" if gate_rule(quasi_level, env.base_command.standing, config.gate) else "loco"][0][0]
+            mean = labels["wbc" if env.gate_by(config.gate) else "loco"][0][0]
         eps = noise.step()
         frame = {**observed_state(obs, info, env), F.ACTION: mean + eps, F.ACTION_MEAN: mean, F.ACTION_NOISE: eps}
         for name, (m, s) in labels.items():

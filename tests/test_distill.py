@@ -367,14 +367,16 @@ def test_the_actor_width_is_kept_by_the_run_and_checked_on_resume(small_dataset,
     assert distill_main([*args, "--resume"]) == 1  # the default width is another setting
 
 
-def test_the_gate_rule_is_kept_by_the_run_reaches_its_dagger_rounds_and_is_checked_on_resume(small_dataset, tmp_path):
+def test_the_gate_rule_is_kept_by_the_run_reaches_its_dagger_rounds_and_is_checked_on_resume(small_dataset, tmp_path, capsys):
     out = tmp_path / "terrain_gate"
     args = ["--dataset", str(small_dataset), "--out", str(out), "--epochs", "1", "--eval-episodes", "0"]
     dagger = ["--dagger-rounds", "1", "--episodes-per-round", "1", "--episode-seconds", "2", "--round-epochs", "1"]
     assert distill_main([*args, *dagger, "--gate", "terrain"]) == 0
     assert json.loads((out / "run.json").read_text())["training"]["gate"] == "terrain"
     assert json.loads((out / "dagger" / "meta" / "tawbc.json").read_text())["collect"]["gate"] == "terrain"
+    capsys.readouterr()
     assert distill_main([*args, *dagger, "--resume"]) == 1  # the paper's rule is another setting
+    assert "the run was started with other settings" in capsys.readouterr().err
 
 
 @pytest.mark.parametrize(("option", "value", "message"), BAD_OPTIONS)

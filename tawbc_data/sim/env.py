@@ -530,7 +530,11 @@ class B2Z1Env(gym.Env):
     @property
     def gate(self) -> int:
         """I(s): 1 on quasi-level terrain or under a standing base command (the paper's rule)."""
-        return int(gate_rule(self.terrain_type in QUASI_LEVEL_TYPES, self.base_command.standing))
+        return self.gate_by("paper")
+
+    def gate_by(self, rule: str) -> int:
+        """I(s) of the current state by one of ``GATE_RULES``."""
+        return int(gate_rule(self.terrain_type in QUASI_LEVEL_TYPES, self.base_command.standing, rule))
 
     def _fell(self) -> bool:
         return bool(self._trunk_contact or abs(self.rpy[0]) > ROLL_LIMIT or abs(self.rpy[1]) > PITCH_LIMIT)

@@ -1,0 +1,27 @@
+"""The gate rules on collected datasets: whether the paper's rule, derived from the logged terrain type
+and base command (sim.env.frame_gate), gives back the gate the env logged, and which expert labels the
+standing frames under each rule. Usage:
+  .venv/bin/python docs/experiments/gate_rules_on_data_2026-12-24.py DATASET...
+"""
+
+import sys
+
+import numpy as np
+
+from tawbc_data.dataset import features as F
+from tawbc_data.dataset import load
+from tawbc_data.sim.commands import BaseCommand
+from tawbc_data.sim.env import GATE_RULES, frame_gate
+
+fr = load(sys.argv[1:], (F.GATE, F.TERRAIN_TYPE, F.BASE_COMMAND))
+logged = np.asarray(fr[F.GATE]).reshape(-1) == 1
+standing = BaseCommand.standing_rows(np.asarray(fr[F.BASE_COMMAND]))
+paper = frame_gate(fr[F.TERRAIN_TYPE], fr[F.BASE_COMMAND], "paper")
+print(f"{len(logged)} frames; the paper's rule equals the logged gate on {int((paper == logged).sum())}")
+print(f"{int(standing.sum())} standing frames")
+for rule in GATE_RULES:
+    g = frame_gate(fr[F.TERRAIN_TYPE], fr[F.BASE_COMMAND], rule)
+    print(
+        f"{rule}: I(s) = 1 on {g.mean():.3f} of the frames; standing frames with pi_s's labels "
+        f"{int((standing & g).sum())}, with pi_l's {int((standing & ~g).sum())}"
+    )
