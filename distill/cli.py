@@ -20,7 +20,7 @@ from tawbc_data.collect import parse_levels, parse_terrain
 from tawbc_data.dataset import DatasetError
 from tawbc_data.dataset.meta import atomic_write_json
 from tawbc_data.sim.commands import GOAL_MODES, STANDING_SHARE
-from tawbc_data.sim.env import GATE_RULES
+from tawbc_data.sim.env import GATE_RULES, GATE_RULES_HELP
 
 DAGGER_DIR = "dagger"
 
@@ -47,8 +47,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--gate",
         default="paper",
         choices=GATE_RULES,
-        help="rule of I(s) for the gated labels and the DAgger mixing: paper (quasi-level ground or a standing command) "
-        "or terrain (quasi-level ground alone: pi_l labels standing on the stairs, slopes and steps)",
+        help=f"rule of I(s) for the gated labels and the DAgger mixing (default paper). {GATE_RULES_HELP}",
     )
     p.add_argument(
         "--actor-latent",

@@ -35,7 +35,7 @@ from tawbc_data.dataset.meta import PER_EPISODE_ENV_KEYS, DatasetError
 from tawbc_data.experts import POLICY_NAMES, is_policy_spec, load_policy, make_policy, policy_exteroception
 from tawbc_data.experts.protocol import batch_obs
 from tawbc_data.sim.commands import GOAL_MODES, STANDING_SHARE
-from tawbc_data.sim.env import GATE_RULES, B2Z1Env, EnvConfig
+from tawbc_data.sim.env import GATE_RULES, GATE_RULES_HELP, B2Z1Env, EnvConfig
 from tawbc_data.sim.mjcf import CONTROL_DT, mjcf_hash
 from tawbc_data.sim.observation import EXTERO_MODES
 from tawbc_data.sim.replay import course_meta
@@ -431,8 +431,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--gate",
         default="paper",
         choices=GATE_RULES,
-        help="I(s) of the gated expert: 'paper' (quasi-level ground or a standing command) or 'terrain' (quasi-level "
-        "ground alone)",
+        help=f"rule of I(s) for the gated expert (default paper). {GATE_RULES_HELP}",
     )
     p.add_argument("--workers", type=int, default=1, help="local processes simulating episodes (default 1)")
     p.add_argument(

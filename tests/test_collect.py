@@ -37,11 +37,11 @@ def test_frames_hold_the_driver_action_noise_and_both_labels(small_dataset):
     np.testing.assert_allclose(last, fr[F.ACTION][: fr.episode_length[0] - 1], atol=1e-6)
 
 
-@pytest.mark.parametrize("rule", ["paper", "terrain"])
+@pytest.mark.parametrize("rule", ["paper", "terrain", "stepped"])
 def test_with_beta_one_the_gated_expert_drives(rule, tmp_path, capsys):
     """pi_l drives, but with beta 1 every applied mean is the gated expert's label. By the
     paper's rule that is pi_s's under a standing command (I(s) = 1 on any ground) and pi_l's
-    while walking on the stairs; by the terrain rule pi_l's wherever the ground is not flat."""
+    while walking on the stairs; by the terrain and stepped rules pi_l's wherever the stairs are."""
     assert main(["--expert", "loco", "--terrain", "stairs_up", "--levels", "3", "--seed", "5", "--episode-seconds", "11",
                  "--episodes", "1", "--standing-share", "0.5", "--beta", "1", "--gate", rule,
                  "--out", str(tmp_path / "ds")]) == 0  # fmt: skip

@@ -135,11 +135,12 @@ def test_gate_is_one_on_quasi_level_ground_or_when_standing():
 
 
 def test_the_gate_rules_of_logged_frames():
-    flat, stairs, slope = (TERRAIN_TYPES.index(t) for t in ("flat", "stairs_up", "slope_up"))
-    terrain = np.array([[flat], [flat], [stairs], [stairs], [slope]])
-    command = np.array([[0.3, 0.0], [0.0, 0.0], [0.0, 0.0], [0.3, 0.0], [0.0, 0.1]], np.float32)
-    assert frame_gate(terrain, command, "paper").tolist() == [True, True, True, False, False]
-    assert frame_gate(terrain, command, "terrain").tolist() == [True, True, False, False, False]
+    flat, stairs, slope, steps = (TERRAIN_TYPES.index(t) for t in ("flat", "stairs_down", "slope_up", "steps"))
+    terrain = np.array([[flat], [flat], [stairs], [stairs], [slope], [slope], [steps]])
+    command = np.array([[0.3, 0.0], [0.0, 0.0], [0.0, 0.0], [0.3, 0.0], [0.0, 0.1], [0.0, 0.0], [0.0, 0.0]], np.float32)
+    assert frame_gate(terrain, command, "paper").tolist() == [True, True, True, False, False, True, True]
+    assert frame_gate(terrain, command, "terrain").tolist() == [True, True, False, False, False, False, False]
+    assert frame_gate(terrain, command, "stepped").tolist() == [True, True, False, False, False, True, False]
     with pytest.raises(ValueError, match="gate rule 'x' is unknown"):
         frame_gate(terrain, command, "x")
 

@@ -58,7 +58,7 @@ from tawbc_data.sim.sensing import (
     FootContactPlane,
     perceive,
 )
-from tawbc_data.sim.terrain import NUM_LEVELS, QUASI_LEVEL_TYPES, TERRAIN_TYPES, Course, CourseSpec
+from tawbc_data.sim.terrain import NUM_LEVELS, QUASI_LEVEL_TYPES, STEPPED_TYPES, TERRAIN_TYPES, Course, CourseSpec
 
 FRICTION_RANGE = (0.4, 1.2)
 PAYLOAD_RANGE = (-1.0, 5.0)  # kg on the trunk
@@ -534,7 +534,8 @@ class B2Z1Env(gym.Env):
 
     def gate_by(self, rule: str) -> int:
         """I(s) of the current state by one of ``GATE_RULES``."""
-        return int(gate_rule(self.terrain_type in QUASI_LEVEL_TYPES, self.base_command.standing, rule))
+        t = self.terrain_type
+        return int(gate_rule(t in QUASI_LEVEL_TYPES, t in STEPPED_TYPES, self.base_command.standing, rule))
 
     def _fell(self) -> bool:
         return bool(self._trunk_contact or abs(self.rpy[0]) > ROLL_LIMIT or abs(self.rpy[1]) > PITCH_LIMIT)
@@ -603,28 +604,39 @@ class B2Z1Env(gym.Env):
         }
 
 
-# which expert labels a frame in the terrain-gated KL: I(s) = 1 (pi_s) or 0 (pi_l).
-# "paper": quasi-level ground or a standing base command, the paper's indicator and what the env
-# logs as the gate; "terrain": quasi-level ground alone, so that pi_l labels standing on the
-# stairs, slopes and steps too (an experiment on the paper's rule, docs/RESULTS.md, thirty-second
-# session). Frames log the terrain type and the base command, so any rule applies to any dataset.
-GATE_RULES = ("paper", "terrain")
+# which expert labels a frame in the terrain-gated KL: I(s) = 1 (pi_s) or 0 (pi_l), by rule.
+# Frames log the terrain type and the base command, so any rule applies to any dataset.
+# "paper" is the paper's indicator and what the env logs as the gate; the others are experiments on
+# it (docs/RESULTS.md, thirty-second and thirty-third sessions).
+GATE_RULES: dict[str, str] = {
+    "paper": "quasi-level ground or a standing base command",
+    "terrain": "quasi-level ground alone: pi_l labels standing on the stairs, slopes and steps",
+    "stepped": "quasi-level ground, or a standing command off stepped ground: pi_l labels standing on the stairs and steps",
+}
+GATE_RULES_HELP = "; ".join(f"{name}: {text}" for name, text in GATE_RULES.items())
 
 
-def gate_rule(quasi_level, standing, rule: str = "paper"):
-    """I(s) from whether the ground is quasi-level and the base command standing: bools, or
-    bool arrays of frames (then a bool array)."""
+def gate_rule(quasi_level, stepped, standing, rule: str = "paper"):
+    """I(s) from whether the ground is quasi-level, whether it is stepped and whether the base command
+    stands: bools, or bool arrays of frames (then a bool array)."""
     if rule == "paper":
         return quasi_level | standing
     if rule == "terrain":
         return quasi_level
+    if rule == "stepped":
+        return quasi_level | (standing & ~np.asarray(stepped, bool))
     raise ValueError(f"gate rule {rule!r} is unknown; allowed: {', '.join(GATE_RULES)}")
 
 
 def frame_gate(terrain_type: np.ndarray, base_command: np.ndarray, rule: str = "paper") -> np.ndarray:
     """I(s) of logged frames, (N,) bool, from their terrain type indices and base commands."""
-    quasi_level = np.isin(np.asarray(terrain_type).reshape(-1), [TERRAIN_TYPES.index(t) for t in QUASI_LEVEL_TYPES])
-    return gate_rule(quasi_level, BaseCommand.standing_rows(np.asarray(base_command).reshape(-1, 2)), rule)
+    kind = np.asarray(terrain_type).reshape(-1)
+
+    def of(types):
+        return np.isin(kind, [TERRAIN_TYPES.index(t) for t in types])
+
+    standing = BaseCommand.standing_rows(np.asarray(base_command).reshape(-1, 2))
+    return gate_rule(of(QUASI_LEVEL_TYPES), of(STEPPED_TYPES), standing, rule)
 
 
-__all__ = ["GATE_RULES", "B2Z1Env", "EnvConfig", "frame_gate", "gate_rule"]
+__all__ = ["GATE_RULES", "GATE_RULES_HELP", "B2Z1Env", "EnvConfig", "frame_gate", "gate_rule"]
