@@ -53,7 +53,9 @@ class Batch:
 class DistillData:
     """All frames of the given datasets as tensors, indexable by frame."""
 
-    def __init__(self, frames: Frames, history: int, privileged: str = "physics", gate: str = "paper"):
+    def __init__(
+        self, frames: Frames, history: int, privileged: str = "physics", gate: str = "paper", exteroception: str = "rings"
+    ):
         self.frames = frames
         c = frames.columns
         t = lambda name: torch.tensor(np.asarray(c[name], dtype=np.float32))  # noqa: E731  (a writable copy)
@@ -66,7 +68,8 @@ class DistillData:
         # h_t is gathered per batch from the frame rows (as Frames.history builds it), not stored H times
         self.history_length = history
         self.first_row = torch.from_numpy(np.repeat(frames.episode_start, frames.episode_length))
-        self.gate = torch.from_numpy(frame_gate(c[F.TERRAIN_TYPE], c[F.BASE_COMMAND], gate).astype(np.float32))
+        rings = c[F.OBS_EXTERO] if exteroception == "rings" else None
+        self.gate = torch.from_numpy(frame_gate(c[F.TERRAIN_TYPE], c[F.BASE_COMMAND], gate, rings).astype(np.float32))
         self.wbc = (t(F.LABEL_MEAN["wbc"]), t(F.LABEL_STD["wbc"]))
         self.loco = (t(F.LABEL_MEAN["loco"]), t(F.LABEL_STD["loco"]))
         self.weight = torch.from_numpy(fall_mask(frames).astype(np.float32))
@@ -90,7 +93,7 @@ class DistillData:
                     f"{e.get('exteroception')!r}, this student reads {exteroception!r}; collect with "
                     f"tawbc-collect --exteroception {exteroception}"
                 )
-        return cls(frames, history, privileged, gate)
+        return cls(frames, history, privileged, gate, exteroception)
 
     def __len__(self) -> int:
         return len(self.proprio)

@@ -110,6 +110,8 @@ class CollectConfig:
         if self.goal_sampling is None:
             object.__setattr__(self, "goal_sampling", GOAL_SAMPLING.get(self.driver, STUDENT_GOAL_SAMPLING))
         self.env_config(TERRAIN_TYPES[0], 0)  # validates episode_length_s, exteroception and goal_sampling
+        if self.gate == "planar" and self.exteroception != "rings":
+            raise ValueError("gate rule 'planar' needs the foot rings (exteroception 'rings')")
 
     def env_config(self, terrain: str, level: int) -> EnvConfig:
         return EnvConfig(

@@ -12,7 +12,9 @@ from conftest import SMALL_RUN
 from tawbc_data.collect import CollectConfig, EpisodeSpec, collect, main, plan_episode
 from tawbc_data.dataset import DatasetError, load
 from tawbc_data.dataset import features as F
-from tawbc_data.sim.env import B2Z1Env, frame_gate
+from tawbc_data.sim.commands import BaseCommand
+from tawbc_data.sim.env import PLANAR_RELIEF, B2Z1Env, frame_gate
+from tawbc_data.sim.sensing import ring_relief
 from tawbc_data.sim.terrain import TERRAIN_TYPES
 
 
@@ -37,32 +39,39 @@ def test_frames_hold_the_driver_action_noise_and_both_labels(small_dataset):
     np.testing.assert_allclose(last, fr[F.ACTION][: fr.episode_length[0] - 1], atol=1e-6)
 
 
-@pytest.mark.parametrize("rule", ["paper", "terrain", "stepped"])
+@pytest.mark.parametrize("rule", ["paper", "terrain", "planar"])
 def test_with_beta_one_the_gated_expert_drives(rule, tmp_path, capsys):
     """pi_l drives, but with beta 1 every applied mean is the gated expert's label. By the
     paper's rule that is pi_s's under a standing command (I(s) = 1 on any ground) and pi_l's
-    while walking on the stairs; by the terrain and stepped rules pi_l's wherever the stairs are."""
-    assert main(["--expert", "loco", "--terrain", "stairs_up", "--levels", "3", "--seed", "5", "--episode-seconds", "11",
-                 "--episodes", "1", "--standing-share", "0.5", "--beta", "1", "--gate", rule,
+    while walking on the stairs; by the terrain rule pi_l's wherever the ground is not flat; by the
+    planar rule pi_s's also when standing on the stairs tile's flat platform, pi_l's among its steps."""
+    assert main(["--expert", "loco", "--terrain", "stairs_up", "--levels", "3", "--seed", "6", "--episode-seconds", "11",
+                 "--episodes", "2", "--standing-share", "0.5", "--beta", "1", "--gate", rule,
                  "--out", str(tmp_path / "ds")]) == 0  # fmt: skip
     fr = load(tmp_path / "ds")
     logged = np.asarray(fr[F.GATE]).reshape(-1) == 1  # the env logs the paper's I(s) under either rule
     flat = np.asarray(fr[F.TERRAIN_TYPE]).reshape(-1) == TERRAIN_TYPES.index("flat")
     wbc, loco = np.asarray(fr[F.LABEL_MEAN["wbc"]]), np.asarray(fr[F.LABEL_MEAN["loco"]])
-    gate = logged if rule == "paper" else flat
+    standing = BaseCommand.standing_rows(np.asarray(fr[F.BASE_COMMAND]))
+    planar = ring_relief(np.asarray(fr[F.OBS_EXTERO]).reshape(-1, 4, 50)) < PLANAR_RELIEF
+    gate = {"paper": logged, "terrain": flat, "planar": flat | (standing & planar)}[rule]
+    if rule == "planar":  # the episodes stand both on the platform and among the steps
+        assert (standing & planar & ~flat).any() and (standing & ~planar & ~flat).any()
     np.testing.assert_array_equal(fr[F.ACTION_MEAN][gate], wbc[gate])
     np.testing.assert_array_equal(fr[F.ACTION_MEAN][~gate], loco[~gate])
     differ = logged & ~flat  # standing on the stairs: where the rules part, and so do the labels
     assert differ.any() and (~logged).any()
     assert np.abs(wbc[differ] - loco[differ]).max() > 0.01
     # the gate the trainer derives from the logged terrain and command: the one that drove
-    np.testing.assert_array_equal(frame_gate(fr[F.TERRAIN_TYPE], fr[F.BASE_COMMAND], rule), gate)
+    np.testing.assert_array_equal(frame_gate(fr[F.TERRAIN_TYPE], fr[F.BASE_COMMAND], rule, fr[F.OBS_EXTERO]), gate)
     assert json.loads((tmp_path / "ds" / "meta" / "tawbc.json").read_text())["collect"]["gate"] == rule
     assert main(["--expert", "loco", "--episodes", "1", "--beta", "1.5", "--out", str(tmp_path / "x")]) == 2
     assert "beta 1.5 is out of range" in capsys.readouterr().err
     assert not (tmp_path / "x").exists()
     with pytest.raises(ValueError, match="gate rule 'stairs' is unknown"):
         CollectConfig(driver="loco", gate="stairs")
+    with pytest.raises(ValueError, match="gate rule .planar. needs the foot rings"):
+        CollectConfig(driver="loco", gate="planar", exteroception="grid")
 
 
 def test_a_frame_restores_from_its_simulator_state(small_dataset):

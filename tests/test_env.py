@@ -14,6 +14,7 @@ from tawbc_data.sim import mjcf
 from tawbc_data.sim import robot as R
 from tawbc_data.sim.commands import GOAL_MODES, BaseCommand
 from tawbc_data.sim.env import FRICTION_RANGE, MOTOR_STRENGTH_RANGE, PAYLOAD_RANGE, B2Z1Env, EnvConfig, frame_gate
+from tawbc_data.sim.sensing import RING_OFFSETS, ring_relief
 from tawbc_data.sim.gait import phase_from_signal
 from tawbc_data.sim.observation import PROPRIO_DIM, PROPRIO_SLICES
 from tawbc_data.sim.rewards import REWARD_WEIGHTS
@@ -134,13 +135,33 @@ def test_gate_is_one_on_quasi_level_ground_or_when_standing():
     assert flat.gate == 1
 
 
+def test_ring_relief_is_zero_on_planes_and_sees_a_step():
+    x, y = RING_OFFSETS[:, 0], RING_OFFSETS[:, 1]
+    plane = np.stack([0.3 * x - 0.1 * y + c for c in (0.0, 0.1, -0.2, 0.05)])  # a slope, each foot at its own height
+    np.testing.assert_allclose(ring_relief(plane), 0.0, atol=1e-9)
+    step = plane.copy()
+    step[2] += 0.15 * (x > 0.1)  # a riser of 0.15 m crossing the rings of one foot
+    assert 0.05 < ring_relief(step) < 0.15
+    assert ring_relief(np.stack([plane, step])).shape == (2,)
+    with pytest.raises(ValueError, match="needs the foot rings"):
+        ring_relief(np.zeros(200))
+
+
 def test_the_gate_rules_of_logged_frames():
-    flat, stairs, slope, steps = (TERRAIN_TYPES.index(t) for t in ("flat", "stairs_down", "slope_up", "steps"))
-    terrain = np.array([[flat], [flat], [stairs], [stairs], [slope], [slope], [steps]])
+    flat, stairs, slope = (TERRAIN_TYPES.index(t) for t in ("flat", "stairs_down", "slope_up"))
+    terrain = np.array([[flat], [flat], [stairs], [stairs], [slope], [slope], [stairs]])
     command = np.array([[0.3, 0.0], [0.0, 0.0], [0.0, 0.0], [0.3, 0.0], [0.0, 0.1], [0.0, 0.0], [0.0, 0.0]], np.float32)
+    x = RING_OFFSETS[:, 0]
+    rings = np.zeros((7, 4, 50))
+    rings[2, 0] = 0.2 * (x > 0)  # standing among step edges
+    rings[3, 1] = 0.2 * (x > 0)
+    rings[5] = 0.4 * x  # standing on the slope: planar; the last frame stands on a stairs tile's flat platform
     assert frame_gate(terrain, command, "paper").tolist() == [True, True, True, False, False, True, True]
     assert frame_gate(terrain, command, "terrain").tolist() == [True, True, False, False, False, False, False]
-    assert frame_gate(terrain, command, "stepped").tolist() == [True, True, False, False, False, True, False]
+    assert frame_gate(terrain, command, "planar", rings).tolist() == [True, True, False, False, False, True, True]
+    assert frame_gate(terrain, command, "planar", rings.reshape(7, 200)).tolist() == [True, True, False, False, False, True, True]
+    with pytest.raises(ValueError, match="gate rule 'planar' needs the foot rings"):
+        frame_gate(terrain, command, "planar")
     with pytest.raises(ValueError, match="gate rule 'x' is unknown"):
         frame_gate(terrain, command, "x")
 

@@ -13,14 +13,14 @@ from tawbc_data.dataset import load
 from tawbc_data.sim.commands import BaseCommand
 from tawbc_data.sim.env import GATE_RULES, frame_gate
 
-fr = load(sys.argv[1:], (F.GATE, F.TERRAIN_TYPE, F.BASE_COMMAND))
+fr = load(sys.argv[1:], (F.GATE, F.TERRAIN_TYPE, F.BASE_COMMAND, F.OBS_EXTERO))
 logged = np.asarray(fr[F.GATE]).reshape(-1) == 1
 standing = BaseCommand.standing_rows(np.asarray(fr[F.BASE_COMMAND]))
 paper = frame_gate(fr[F.TERRAIN_TYPE], fr[F.BASE_COMMAND], "paper")
 print(f"{len(logged)} frames; the paper's rule equals the logged gate on {int((paper == logged).sum())}")
 print(f"{int(standing.sum())} standing frames")
 for rule in GATE_RULES:
-    g = frame_gate(fr[F.TERRAIN_TYPE], fr[F.BASE_COMMAND], rule)
+    g = frame_gate(fr[F.TERRAIN_TYPE], fr[F.BASE_COMMAND], rule, fr[F.OBS_EXTERO])
     print(
         f"{rule}: I(s) = 1 on {g.mean():.3f} of the frames; standing frames with pi_s's labels "
         f"{int((standing & g).sum())}, with pi_l's {int((standing & ~g).sum())}"

@@ -57,8 +57,9 @@ from tawbc_data.sim.sensing import (
     POINTS_PER_FOOT,
     FootContactPlane,
     perceive,
+    ring_relief,
 )
-from tawbc_data.sim.terrain import NUM_LEVELS, QUASI_LEVEL_TYPES, STEPPED_TYPES, TERRAIN_TYPES, Course, CourseSpec
+from tawbc_data.sim.terrain import NUM_LEVELS, QUASI_LEVEL_TYPES, TERRAIN_TYPES, Course, CourseSpec
 
 FRICTION_RANGE = (0.4, 1.2)
 PAYLOAD_RANGE = (-1.0, 5.0)  # kg on the trunk
@@ -534,8 +535,8 @@ class B2Z1Env(gym.Env):
 
     def gate_by(self, rule: str) -> int:
         """I(s) of the current state by one of ``GATE_RULES``."""
-        t = self.terrain_type
-        return int(gate_rule(t in QUASI_LEVEL_TYPES, t in STEPPED_TYPES, self.base_command.standing, rule))
+        planar = bool(ring_relief(self.extero) < PLANAR_RELIEF) if self._foot_centric else None
+        return int(gate_rule(self.terrain_type in QUASI_LEVEL_TYPES, self.base_command.standing, rule, planar))
 
     def _fell(self) -> bool:
         return bool(self._trunk_contact or abs(self.rpy[0]) > ROLL_LIMIT or abs(self.rpy[1]) > PITCH_LIMIT)
@@ -607,36 +608,39 @@ class B2Z1Env(gym.Env):
 # which expert labels a frame in the terrain-gated KL: I(s) = 1 (pi_s) or 0 (pi_l), by rule.
 # Frames log the terrain type and the base command, so any rule applies to any dataset.
 # "paper" is the paper's indicator and what the env logs as the gate; the others are experiments on
-# it (docs/RESULTS.md, thirty-second and thirty-third sessions).
+# it (docs/RESULTS.md, thirty-second and thirty-third sessions). Only "planar" looks at the ground itself,
+# so that a flat spawn platform on a stairs tile gets the labels of flat ground.
 GATE_RULES: dict[str, str] = {
     "paper": "quasi-level ground or a standing base command",
     "terrain": "quasi-level ground alone: pi_l labels standing on the stairs, slopes and steps",
-    "stepped": "quasi-level ground, or a standing command off stepped ground: pi_l labels standing on the stairs and steps",
+    "planar": "quasi-level ground, or a standing command where the ground around every foot is planar: pi_l labels "
+    "standing among step edges, pi_s standing on slopes and on the flat platforms of any terrain",
 }
 GATE_RULES_HELP = "; ".join(f"{name}: {text}" for name, text in GATE_RULES.items())
+PLANAR_RELIEF = 0.03  # m: ground is planar for the "planar" rule below this sensing.ring_relief (flat noise: 0.01)
 
 
-def gate_rule(quasi_level, stepped, standing, rule: str = "paper"):
-    """I(s) from whether the ground is quasi-level, whether it is stepped and whether the base command
-    stands: bools, or bool arrays of frames (then a bool array)."""
+def gate_rule(quasi_level, standing, rule: str = "paper", planar=None):
+    """I(s) from whether the ground is quasi-level, whether the base command stands and, for the
+    "planar" rule, whether the ground around the feet is planar: bools, or bool arrays of frames."""
     if rule == "paper":
         return quasi_level | standing
     if rule == "terrain":
         return quasi_level
-    if rule == "stepped":
-        return quasi_level | (standing & ~np.asarray(stepped, bool))
+    if rule == "planar":
+        if planar is None:
+            raise ValueError("gate rule 'planar' needs the foot rings (exteroception 'rings')")
+        return quasi_level | (standing & planar)
     raise ValueError(f"gate rule {rule!r} is unknown; allowed: {', '.join(GATE_RULES)}")
 
 
-def frame_gate(terrain_type: np.ndarray, base_command: np.ndarray, rule: str = "paper") -> np.ndarray:
-    """I(s) of logged frames, (N,) bool, from their terrain type indices and base commands."""
-    kind = np.asarray(terrain_type).reshape(-1)
-
-    def of(types):
-        return np.isin(kind, [TERRAIN_TYPES.index(t) for t in types])
-
+def frame_gate(terrain_type: np.ndarray, base_command: np.ndarray, rule: str = "paper", rings=None) -> np.ndarray:
+    """I(s) of logged frames, (N,) bool, from their terrain type indices, base commands and, for the
+    "planar" rule, their foot rings (N, 200) or (N, 4, 50) (None for frames of the base grid)."""
+    quasi_level = np.isin(np.asarray(terrain_type).reshape(-1), [TERRAIN_TYPES.index(t) for t in QUASI_LEVEL_TYPES])
     standing = BaseCommand.standing_rows(np.asarray(base_command).reshape(-1, 2))
-    return gate_rule(of(QUASI_LEVEL_TYPES), of(STEPPED_TYPES), standing, rule)
+    planar = None if rings is None else ring_relief(np.asarray(rings).reshape(-1, 4, POINTS_PER_FOOT)) < PLANAR_RELIEF
+    return gate_rule(quasi_level, standing, rule, planar)
 
 
-__all__ = ["GATE_RULES", "GATE_RULES_HELP", "B2Z1Env", "EnvConfig", "frame_gate", "gate_rule"]
+__all__ = ["GATE_RULES", "GATE_RULES_HELP", "PLANAR_RELIEF", "B2Z1Env", "EnvConfig", "frame_gate", "gate_rule"]

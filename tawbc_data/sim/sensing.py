@@ -101,6 +101,22 @@ def terrain_observation(foot_pos, base_pos, yaw, foot_centric, course_args):
     return extero, clearance, under[4]
 
 
+# the least-squares plane through one foot's 50 ring samples, as a projection matrix
+_RING_PLANE = np.c_[RING_OFFSETS, np.ones(len(RING_OFFSETS))]
+RING_PLANE_PROJECTION = _RING_PLANE @ np.linalg.pinv(_RING_PLANE)  # (50, 50)
+
+
+def ring_relief(extero: np.ndarray) -> np.ndarray:
+    """How far the ground around the feet is from planar: per frame the largest distance of an
+    elevation sample from the least-squares plane through its foot's 50 samples, m.
+    (..., 4, 50) foot rings -> (...). 0 on any plane (flat ground, a slope), a share of the riser
+    where a ring crosses a step edge."""
+    e = np.asarray(extero, np.float64)
+    if e.shape[-2:] != (4, POINTS_PER_FOOT):
+        raise ValueError(f"ring_relief needs the foot rings (..., 4, {POINTS_PER_FOOT}); got shape {e.shape}")
+    return np.abs(e - e @ RING_PLANE_PROJECTION.T).max(axis=(-2, -1))
+
+
 def sample_points(origins: np.ndarray, offsets: np.ndarray, yaw: float) -> np.ndarray:
     """World xy of the samples around each origin: (len(origins), len(offsets), 2)."""
     c, s = np.cos(yaw), np.sin(yaw)

@@ -31,7 +31,6 @@ import numpy as np
 
 TERRAIN_TYPES: tuple[str, ...] = ("flat", "slope_up", "slope_down", "stairs_up", "stairs_down", "steps")
 QUASI_LEVEL_TYPES: frozenset[str] = frozenset({"flat"})
-STEPPED_TYPES: frozenset[str] = frozenset({"stairs_up", "stairs_down", "steps"})  # ground with edges to step over
 NUM_LEVELS = 10
 
 TILE_SIZE = 8.0  # m, square tiles
