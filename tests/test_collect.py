@@ -70,7 +70,7 @@ def test_with_beta_one_the_gated_expert_drives(rule, tmp_path, capsys):
     assert not (tmp_path / "x").exists()
     with pytest.raises(ValueError, match="gate rule 'stairs' is unknown"):
         CollectConfig(driver="loco", gate="stairs")
-    with pytest.raises(ValueError, match="gate rule .planar. needs the foot rings"):
+    with pytest.raises(ValueError, match="gate rule 'planar' needs the foot rings"):
         CollectConfig(driver="loco", gate="planar", exteroception="grid")
 
 

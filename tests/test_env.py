@@ -14,10 +14,10 @@ from tawbc_data.sim import mjcf
 from tawbc_data.sim import robot as R
 from tawbc_data.sim.commands import GOAL_MODES, BaseCommand
 from tawbc_data.sim.env import FRICTION_RANGE, MOTOR_STRENGTH_RANGE, PAYLOAD_RANGE, B2Z1Env, EnvConfig, frame_gate
-from tawbc_data.sim.sensing import RING_OFFSETS, ring_relief
 from tawbc_data.sim.gait import phase_from_signal
 from tawbc_data.sim.observation import PROPRIO_DIM, PROPRIO_SLICES
 from tawbc_data.sim.rewards import REWARD_WEIGHTS
+from tawbc_data.sim.sensing import RING_OFFSETS, ring_relief
 from tawbc_data.sim.terrain import TERRAIN_TYPES
 
 TABLE_I = {
