@@ -163,6 +163,8 @@ def main(argv: list[str] | None = None) -> int:
             except ValueError as err:
                 raise ValueError(f"{flag}: {err}") from None
         args.dagger_levels = parse_levels(args.dagger_levels, "--dagger-levels")
+        if train_cfg.gate == "planar" and student_cfg.exteroception != "rings":
+            raise ValueError("--gate planar needs the foot rings; the grid student (--terrain-encoder grid) has none")
     except ValueError as err:
         print(f"tawbc-distill: error: {err}", file=sys.stderr)
         return 2

@@ -386,6 +386,13 @@ def test_bad_training_options_exit_with_one_clear_error(option, value, message, 
     assert not (tmp_path / "run").exists()
 
 
+def test_the_planar_gate_without_foot_rings_exits_with_one_clear_error(tmp_path, capsys):
+    args = ["--dataset", str(tmp_path), "--out", str(tmp_path / "run"), "--gate", "planar", "--terrain-encoder", "grid"]
+    assert distill_main(args) == 2
+    assert "--gate planar needs the foot rings" in capsys.readouterr().err
+    assert not (tmp_path / "run").exists()
+
+
 @pytest.mark.parametrize("flag", ["--dagger-levels", "--eval-levels"])
 def test_levels_out_of_range_exit_with_one_clear_error(flag, tmp_path, capsys):
     assert distill_main(["--dataset", str(tmp_path), "--out", str(tmp_path / "run"), flag, "3-12"]) == 2

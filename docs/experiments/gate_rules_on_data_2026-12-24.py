@@ -1,6 +1,7 @@
 """The gate rules on collected datasets: whether the paper's rule, derived from the logged terrain type
 and base command (sim.env.frame_gate), gives back the gate the env logged, and which expert labels the
-standing frames under each rule. Usage:
+standing frames under each rule, of all and of those on planar ground (sensing.ring_relief under
+env.PLANAR_RELIEF: flat tiles, slopes, the flat platforms of any tile). Usage:
   .venv/bin/python docs/experiments/gate_rules_on_data_2026-12-24.py DATASET...
 """
 
@@ -11,17 +12,21 @@ import numpy as np
 from tawbc_data.dataset import features as F
 from tawbc_data.dataset import load
 from tawbc_data.sim.commands import BaseCommand
-from tawbc_data.sim.env import GATE_RULES, frame_gate
+from tawbc_data.sim.env import GATE_RULES, PLANAR_RELIEF, frame_gate
+from tawbc_data.sim.sensing import ring_relief
 
 fr = load(sys.argv[1:], (F.GATE, F.TERRAIN_TYPE, F.BASE_COMMAND, F.OBS_EXTERO))
 logged = np.asarray(fr[F.GATE]).reshape(-1) == 1
 standing = BaseCommand.standing_rows(np.asarray(fr[F.BASE_COMMAND]))
 paper = frame_gate(fr[F.TERRAIN_TYPE], fr[F.BASE_COMMAND], "paper")
 print(f"{len(logged)} frames; the paper's rule equals the logged gate on {int((paper == logged).sum())}")
-print(f"{int(standing.sum())} standing frames")
+planar = ring_relief(np.asarray(fr[F.OBS_EXTERO]).reshape(-1, 4, 50)) < PLANAR_RELIEF
+print(f"{int(standing.sum())} standing frames, {int((standing & planar).sum())} of them on planar ground")
 for rule in GATE_RULES:
     g = frame_gate(fr[F.TERRAIN_TYPE], fr[F.BASE_COMMAND], rule, fr[F.OBS_EXTERO])
+    on = standing & planar
     print(
         f"{rule}: I(s) = 1 on {g.mean():.3f} of the frames; standing frames with pi_s's labels "
-        f"{int((standing & g).sum())}, with pi_l's {int((standing & ~g).sum())}"
+        f"{int((standing & g).sum())}, with pi_l's {int((standing & ~g).sum())}; on planar ground "
+        f"{int((on & g).sum())} and {int((on & ~g).sum())}"
     )
