@@ -138,11 +138,13 @@ def test_gate_is_one_on_quasi_level_ground_or_when_standing():
 def test_ring_relief_is_zero_on_planes_and_sees_a_step():
     x, y = RING_OFFSETS[:, 0], RING_OFFSETS[:, 1]
     plane = np.stack([0.3 * x - 0.1 * y + c for c in (0.0, 0.1, -0.2, 0.05)])  # a slope, each foot at its own height
-    np.testing.assert_allclose(ring_relief(plane), 0.0, atol=1e-9)
+    np.testing.assert_allclose(ring_relief(plane), 0.0, atol=1e-6)
     step = plane.copy()
     step[2] += 0.15 * (x > 0.1)  # a riser of 0.15 m crossing the rings of one foot
     assert 0.05 < ring_relief(step) < 0.15
-    assert ring_relief(np.stack([plane, step])).shape == (2,)
+    both = np.stack([plane, step, step, plane])
+    np.testing.assert_array_equal(ring_relief(both, chunk=3), ring_relief(both))  # chunked as whole
+    assert ring_relief(both).shape == (4,)
     with pytest.raises(ValueError, match="needs the foot rings"):
         ring_relief(np.zeros(200))
 

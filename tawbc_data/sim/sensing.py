@@ -106,15 +106,21 @@ _RING_PLANE = np.c_[RING_OFFSETS, np.ones(len(RING_OFFSETS))]
 RING_PLANE_PROJECTION = _RING_PLANE @ np.linalg.pinv(_RING_PLANE)  # (50, 50)
 
 
-def ring_relief(extero: np.ndarray) -> np.ndarray:
-    """How far the ground around the feet is from planar: per frame the largest distance of an
-    elevation sample from the least-squares plane through its foot's 50 samples, m.
+def ring_relief(extero: np.ndarray, chunk: int = 65536) -> np.ndarray:
+    """How far the ground around the feet is from planar: per frame the largest height of an
+    elevation sample above or below the least-squares plane through its foot's 50 samples, m.
     (..., 4, 50) foot rings -> (...). 0 on any plane (flat ground, a slope), a share of the riser
-    where a ring crosses a step edge."""
-    e = np.asarray(extero, np.float64)
+    where a ring crosses a step edge. In chunks of frames, so that a dataset needs little memory."""
+    e = np.asarray(extero, np.float32)
     if e.shape[-2:] != (4, POINTS_PER_FOOT):
         raise ValueError(f"ring_relief needs the foot rings (..., 4, {POINTS_PER_FOOT}); got shape {e.shape}")
-    return np.abs(e - e @ RING_PLANE_PROJECTION.T).max(axis=(-2, -1))
+    flat = e.reshape(-1, 4, POINTS_PER_FOOT)
+    projection = RING_PLANE_PROJECTION.T.astype(np.float32)
+    out = np.empty(len(flat), np.float32)
+    for i in range(0, len(flat), chunk):
+        part = flat[i : i + chunk]
+        out[i : i + chunk] = np.abs(part - part @ projection).max(axis=(-2, -1))
+    return out.reshape(e.shape[:-2])
 
 
 def sample_points(origins: np.ndarray, offsets: np.ndarray, yaw: float) -> np.ndarray:
