@@ -14,6 +14,7 @@ from tawbc_data.dataset import load
 from tawbc_data.sim.commands import BaseCommand
 from tawbc_data.sim.env import GATE_RULES, PLANAR_RELIEF, frame_gate
 from tawbc_data.sim.sensing import ring_relief
+from tawbc_data.sim.terrain import TERRAIN_TYPES
 
 fr = load(sys.argv[1:], (F.GATE, F.TERRAIN_TYPE, F.BASE_COMMAND, F.OBS_EXTERO))
 logged = np.asarray(fr[F.GATE]).reshape(-1) == 1
@@ -22,6 +23,11 @@ paper = frame_gate(fr[F.TERRAIN_TYPE], fr[F.BASE_COMMAND], "paper")
 print(f"{len(logged)} frames; the paper's rule equals the logged gate on {int((paper == logged).sum())}")
 planar = ring_relief(np.asarray(fr[F.OBS_EXTERO]).reshape(-1, 4, 50)) < PLANAR_RELIEF
 print(f"{int(standing.sum())} standing frames, {int((standing & planar).sum())} of them on planar ground")
+kind = np.asarray(fr[F.TERRAIN_TYPE]).reshape(-1)
+for k, name in enumerate(TERRAIN_TYPES):
+    on = standing & (kind == k)
+    if on.any():
+        print(f"  {name}: {int(on.sum())} standing frames, {(planar[on]).mean():.2f} of them on planar ground")
 for rule in GATE_RULES:
     g = frame_gate(fr[F.TERRAIN_TYPE], fr[F.BASE_COMMAND], rule, fr[F.OBS_EXTERO])
     on = standing & planar
