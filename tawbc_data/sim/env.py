@@ -535,7 +535,9 @@ class B2Z1Env(gym.Env):
 
     def gate_by(self, rule: str) -> int:
         """I(s) of the current state by one of ``GATE_RULES``."""
-        planar = bool(ring_relief(self.extero) < PLANAR_RELIEF) if self._foot_centric else None
+        planar = None  # the relief only where the rule reads it: env.gate runs on every step
+        if rule == "planar" and self._foot_centric:
+            planar = bool(ring_relief(self.extero) < PLANAR_RELIEF)
         return int(gate_rule(self.terrain_type in QUASI_LEVEL_TYPES, self.base_command.standing, rule, planar))
 
     def _fell(self) -> bool:
@@ -639,7 +641,9 @@ def frame_gate(terrain_type: np.ndarray, base_command: np.ndarray, rule: str = "
     "planar" rule, their foot rings (N, 200) or (N, 4, 50) (None for frames of the base grid)."""
     quasi_level = np.isin(np.asarray(terrain_type).reshape(-1), [TERRAIN_TYPES.index(t) for t in QUASI_LEVEL_TYPES])
     standing = BaseCommand.standing_rows(np.asarray(base_command).reshape(-1, 2))
-    planar = None if rings is None else ring_relief(np.asarray(rings).reshape(-1, 4, POINTS_PER_FOOT)) < PLANAR_RELIEF
+    planar = None  # the relief only where the rule reads it: every dataset load calls this
+    if rule == "planar" and rings is not None:
+        planar = ring_relief(np.asarray(rings).reshape(-1, 4, POINTS_PER_FOOT)) < PLANAR_RELIEF
     return gate_rule(quasi_level, standing, rule, planar)
 
 
