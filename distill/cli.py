@@ -283,6 +283,7 @@ def _collect_round(args, run: Run, r: int, beta: float, dagger: Path) -> None:
         beta=beta,
         standing_share=args.dagger_standing_share,
         gate=run.train_cfg.gate,
+        beta_expert=run.train_cfg.labels,  # ablation e: the one teacher also acts on the mixed steps
     )
     log(f"round {r}: {todo} DAgger episodes, beta {beta:.3f}")
     collect(

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import torch
 
-LABEL_MODES = ("gated", "wbc", "loco")  # "wbc" / "loco": one expert labels every frame (ablation e)
+from tawbc_data.sim.env import TEACHERS as LABEL_MODES  # "wbc" / "loco": one expert labels every frame (ablation e)
 
 
 def gaussian_kl(mu_p: torch.Tensor, std_p: torch.Tensor, mu_q: torch.Tensor, std_q: torch.Tensor) -> torch.Tensor:

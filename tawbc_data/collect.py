@@ -35,7 +35,7 @@ from tawbc_data.dataset.meta import PER_EPISODE_ENV_KEYS, DatasetError
 from tawbc_data.experts import POLICY_NAMES, is_policy_spec, load_policy, make_policy, policy_exteroception
 from tawbc_data.experts.protocol import batch_obs
 from tawbc_data.sim.commands import GOAL_MODES, STANDING_SHARE
-from tawbc_data.sim.env import GATE_RULES, GATE_RULES_HELP, B2Z1Env, EnvConfig
+from tawbc_data.sim.env import GATE_RULES, GATE_RULES_HELP, TEACHERS, B2Z1Env, EnvConfig
 from tawbc_data.sim.mjcf import CONTROL_DT, mjcf_hash
 from tawbc_data.sim.observation import EXTERO_MODES
 from tawbc_data.sim.replay import course_meta
@@ -80,6 +80,7 @@ class CollectConfig:
     standing_share: float = STANDING_SHARE  # of the base commands: standing (more standing reach data when higher)
     beta: float = 0.0  # DAgger: per step, the gated expert's mean replaces the driver's with this probability
     gate: str = "paper"  # the rule that picks the gated expert (sim.env.GATE_RULES)
+    beta_expert: str = "gated"  # who acts on the mixed steps: the gated expert, or one expert (sim.env.TEACHERS)
 
     def __post_init__(self):
         if not is_policy_spec(self.driver):
@@ -90,6 +91,8 @@ class CollectConfig:
             raise ValueError(f"beta {self.beta} is out of range; allowed: 0 to 1")
         if self.gate not in GATE_RULES:
             raise ValueError(f"gate rule {self.gate!r} is unknown; allowed: {', '.join(GATE_RULES)}")
+        if self.beta_expert not in TEACHERS:
+            raise ValueError(f"beta expert {self.beta_expert!r} is unknown; allowed: {', '.join(TEACHERS)}")
         parse_terrain(self.terrain)
         lo, hi = self.levels
         if not 0 <= lo <= hi < NUM_LEVELS:
@@ -246,8 +249,11 @@ def run_episode(config: CollectConfig, spec: EpisodeSpec) -> EpisodeResult:
         batch = batch_obs([obs])
         labels = {name: p.act(batch, [info]) for name, p in experts.items()}
         mean = labels[config.driver][0][0] if config.driver in labels else driver.act(batch, [info])[0][0]
-        if config.beta > 0 and mix_rng.random() < config.beta:  # DAgger mixing: the gated expert acts
-            mean = labels["wbc" if env.gate_by(config.gate) else "loco"][0][0]
+        if config.beta > 0 and mix_rng.random() < config.beta:  # DAgger mixing: the gated expert (or one) acts
+            teacher = config.beta_expert
+            if teacher == "gated":
+                teacher = "wbc" if env.gate_by(config.gate) else "loco"
+            mean = labels[teacher][0][0]
         eps = noise.step()
         frame = {**observed_state(obs, info, env), F.ACTION: mean + eps, F.ACTION_MEAN: mean, F.ACTION_NOISE: eps}
         for name, (m, s) in labels.items():
@@ -435,6 +441,13 @@ def build_parser() -> argparse.ArgumentParser:
         choices=GATE_RULES,
         help=f"rule of I(s) for the gated expert (default paper). {GATE_RULES_HELP}",
     )
+    p.add_argument(
+        "--beta-expert",
+        default="gated",
+        choices=TEACHERS,
+        help="who acts on the --beta steps: the gated expert (default), or wbc / loco on every state (as in a DAgger "
+        "round of the no-distillation ablation e)",
+    )
     p.add_argument("--workers", type=int, default=1, help="local processes simulating episodes (default 1)")
     p.add_argument(
         "--ray", nargs="?", const="", default=None, metavar="ADDRESS", help="run on Ray: a local cluster on loopback, or ADDRESS"
@@ -475,6 +488,7 @@ def config_from_args(args: argparse.Namespace) -> CollectConfig:
         standing_share=args.standing_share,
         beta=args.beta,
         gate=args.gate,
+        beta_expert=args.beta_expert,
     )
 
 

@@ -39,6 +39,17 @@ def test_frames_hold_the_driver_action_noise_and_both_labels(small_dataset):
     np.testing.assert_allclose(last, fr[F.ACTION][: fr.episode_length[0] - 1], atol=1e-6)
 
 
+def test_with_beta_one_and_one_beta_expert_that_expert_drives_everywhere(tmp_path):
+    """The no-distillation ablation's DAgger mixing: pi_s acts on every mixed step, on the stairs too."""
+    assert main(["--expert", "loco", "--terrain", "stairs_up", "--levels", "3", "--seed", "6", "--episode-seconds", "4",
+                 "--episodes", "1", "--beta", "1", "--beta-expert", "wbc", "--out", str(tmp_path / "ds")]) == 0  # fmt: skip
+    fr = load(tmp_path / "ds")
+    wbc, loco = np.asarray(fr[F.LABEL_MEAN["wbc"]]), np.asarray(fr[F.LABEL_MEAN["loco"]])
+    np.testing.assert_array_equal(fr[F.ACTION_MEAN], wbc)
+    assert np.abs(wbc - loco).max() > 0.01  # the experts part on these frames: pi_l did not drive
+    assert json.loads((tmp_path / "ds" / "meta" / "tawbc.json").read_text())["collect"]["beta_expert"] == "wbc"
+
+
 @pytest.mark.parametrize("rule", ["paper", "terrain", "planar"])
 def test_with_beta_one_the_gated_expert_drives(rule, tmp_path, capsys):
     """pi_l drives, but with beta 1 every applied mean is the gated expert's label. By the

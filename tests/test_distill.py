@@ -377,6 +377,9 @@ def test_the_gate_rule_is_kept_by_the_run_reaches_its_dagger_rounds_and_is_check
     capsys.readouterr()
     assert distill_main([*args, *dagger, "--resume"]) == 1  # the paper's rule is another setting
     assert "the run was started with other settings" in capsys.readouterr().err
+    one = tmp_path / "one_teacher"  # ablation e: the one teacher also acts on the DAgger round's mixed steps
+    assert distill_main([*args[:3], str(one), *args[4:], *dagger, "--labels", "wbc"]) == 0
+    assert json.loads((one / "dagger" / "meta" / "tawbc.json").read_text())["collect"]["beta_expert"] == "wbc"
 
 
 @pytest.mark.parametrize(("option", "value", "message"), BAD_OPTIONS)

@@ -619,6 +619,9 @@ GATE_RULES: dict[str, str] = {
     "standing among step edges, pi_s standing on slopes and on the flat platforms of any terrain",
 }
 GATE_RULES_HELP = "; ".join(f"{name}: {text}" for name, text in GATE_RULES.items())
+# who teaches a frame: the gated expert (pi_s where I(s) = 1, pi_l elsewhere), or one expert for every
+# frame (the paper's ablation (e), no distillation): the labels of tawbc-distill and the DAgger mixing
+TEACHERS = ("gated", "wbc", "loco")
 PLANAR_RELIEF = 0.03  # m: ground is planar for the "planar" rule below this sensing.ring_relief (flat noise: 0.01)
 
 
@@ -647,4 +650,4 @@ def frame_gate(terrain_type: np.ndarray, base_command: np.ndarray, rule: str = "
     return gate_rule(quasi_level, standing, rule, planar)
 
 
-__all__ = ["GATE_RULES", "GATE_RULES_HELP", "PLANAR_RELIEF", "B2Z1Env", "EnvConfig", "frame_gate", "gate_rule"]
+__all__ = ["GATE_RULES", "GATE_RULES_HELP", "PLANAR_RELIEF", "TEACHERS", "B2Z1Env", "EnvConfig", "frame_gate", "gate_rule"]
