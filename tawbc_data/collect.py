@@ -78,7 +78,7 @@ class CollectConfig:
     exteroception: str | None = None  # None: what the driver reads (the foot rings; a grid student the grid)
     goal_sampling: str | None = None  # None: the driver's (GOAL_SAMPLING); "base" for ablation d
     standing_share: float = STANDING_SHARE  # of the base commands: standing (more standing reach data when higher)
-    beta: float = 0.0  # DAgger: per step, the gated expert's mean replaces the driver's with this probability
+    beta: float = 0.0  # DAgger: per step, the beta expert's mean replaces the driver's with this probability
     gate: str = "paper"  # the rule that picks the gated expert (sim.env.GATE_RULES)
     beta_expert: str = "gated"  # who acts on the mixed steps: the gated expert, or one expert (sim.env.TEACHERS)
 
