@@ -14,7 +14,10 @@ B=${B:-.venv/bin}
 E=${E:-runs/student_shin_trot}
 E=$E/student10 WBC=240 LOCO=480 ROUND=36 docs/experiments/student_scale_2026-12-14.sh
 FROM=$E/student10 E=$E/hard docs/experiments/dagger_hard_more_2026-12-17.sh
+# a policy whose mixed-course result is already there is skipped (the experts' runs are deterministic, so a
+# caller may hard-link them from an earlier run)
 mixed() {
+  [[ -f "$E/mixed20/$2/metrics.json" ]] && return 0
   OMP_NUM_THREADS=1 $B/tawbc-eval --policy "$1" --episodes 0 --mixed-course 20 --mixed-level 4 --seed 1500000 \
     --out "$E/mixed20/$2" > "$E/mixed20/$2.log" 2>&1
 }

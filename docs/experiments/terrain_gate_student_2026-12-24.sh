@@ -10,7 +10,7 @@
 # issue 5's cells, pi_s's quasi-level protocol, the standing workspace and the mixed course, as the
 # reference recipe runs them. LABELS=wbc|loco (tawbc-distill --labels) trains the no-distillation ablation (e)
 # instead: one expert labels every frame and acts on the DAgger rounds' mixed steps (thirty-fourth session,
-# E=runs/s36e REUSE=runs/s31r GATE=paper LABELS=wbc). From the repository root; alone on the 2 cores about 75 minutes.
+# E=runs/s36e REUSE=runs/s31r GATE=paper LABELS=wbc; thirty-fifth, E=runs/s37e ... LABELS=loco). From the repository root; alone on the 2 cores about 75 minutes.
 # Usage: E=runs/s34 REUSE=runs/s31r docs/experiments/terrain_gate_student_2026-12-24.sh
 set -euo pipefail
 B=${B:-.venv/bin}
@@ -23,6 +23,11 @@ for d in wbc loco; do
   [[ -d "$E/student10/rollouts/$d" ]] || cp -al "$REUSE/student10/rollouts/$d" "$E/student10/rollouts/$d"
 done
 [[ -d "$E/loco_stairs" ]] || cp -al "$REUSE/loco_stairs" "$E/loco_stairs"
+# the experts' mixed-course runs are deterministic: take REUSE's instead of running them again (8 minutes)
+mkdir -p "$E/mixed20"
+for d in wbc loco; do
+  [[ -d "$E/mixed20/$d" ]] || cp -al "$REUSE/mixed20/$d" "$E/mixed20/$d"
+done
 $B/tawbc-collect --expert loco --beta 0 --standing-share 0.5 --terrain stairs_up,stairs_down --levels 2-9 \
   --episodes 480 --episode-seconds 20 --seed 977 --workers 2 --resume --out "$E/loco_stairs"
 DISTILL_ARGS="--dataset $E/loco_stairs --gate $GATE --labels $LABELS" E=$E docs/experiments/student_on_shin_trot_2026-12-18.sh
