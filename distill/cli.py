@@ -20,7 +20,7 @@ from tawbc_data.collect import parse_levels, parse_terrain
 from tawbc_data.dataset import DatasetError
 from tawbc_data.dataset.meta import atomic_write_json
 from tawbc_data.sim.commands import GOAL_MODES, STANDING_SHARE
-from tawbc_data.sim.env import GATE_RULES, GATE_RULES_HELP
+from tawbc_data.sim.env import GATE_RULES, GATE_RULES_HELP, RING_RULES
 
 DAGGER_DIR = "dagger"
 
@@ -163,8 +163,8 @@ def main(argv: list[str] | None = None) -> int:
             except ValueError as err:
                 raise ValueError(f"{flag}: {err}") from None
         args.dagger_levels = parse_levels(args.dagger_levels, "--dagger-levels")
-        if train_cfg.gate == "planar" and student_cfg.exteroception != "rings":
-            raise ValueError("--gate planar needs the foot rings; the grid student (--terrain-encoder grid) has none")
+        if train_cfg.gate in RING_RULES and student_cfg.exteroception != "rings":
+            raise ValueError(f"--gate {train_cfg.gate} needs the foot rings; the grid student (--terrain-encoder grid) has none")
     except ValueError as err:
         print(f"tawbc-distill: error: {err}", file=sys.stderr)
         return 2

@@ -35,7 +35,7 @@ from tawbc_data.dataset.meta import PER_EPISODE_ENV_KEYS, DatasetError
 from tawbc_data.experts import POLICY_NAMES, is_policy_spec, load_policy, make_policy, policy_exteroception
 from tawbc_data.experts.protocol import batch_obs
 from tawbc_data.sim.commands import GOAL_MODES, STANDING_SHARE
-from tawbc_data.sim.env import GATE_RULES, GATE_RULES_HELP, TEACHERS, B2Z1Env, EnvConfig
+from tawbc_data.sim.env import GATE_RULES, GATE_RULES_HELP, RING_RULES, TEACHERS, B2Z1Env, EnvConfig
 from tawbc_data.sim.mjcf import CONTROL_DT, mjcf_hash
 from tawbc_data.sim.observation import EXTERO_MODES
 from tawbc_data.sim.replay import course_meta
@@ -113,8 +113,8 @@ class CollectConfig:
         if self.goal_sampling is None:
             object.__setattr__(self, "goal_sampling", GOAL_SAMPLING.get(self.driver, STUDENT_GOAL_SAMPLING))
         self.env_config(TERRAIN_TYPES[0], 0)  # validates episode_length_s, exteroception and goal_sampling
-        if self.gate == "planar" and self.exteroception != "rings":
-            raise ValueError("gate rule 'planar' needs the foot rings (exteroception 'rings')")
+        if self.gate in RING_RULES and self.exteroception != "rings":
+            raise ValueError(f"gate rule {self.gate!r} needs the foot rings (exteroception 'rings')")
 
     def env_config(self, terrain: str, level: int) -> EnvConfig:
         return EnvConfig(

@@ -13,7 +13,7 @@ from tawbc_data.collect import CollectConfig, EpisodeSpec, collect, main, plan_e
 from tawbc_data.dataset import DatasetError, load
 from tawbc_data.dataset import features as F
 from tawbc_data.sim.commands import BaseCommand
-from tawbc_data.sim.env import PLANAR_RELIEF, B2Z1Env, frame_gate
+from tawbc_data.sim.env import PLANAR_RELIEF, RING_RULES, B2Z1Env, frame_gate
 from tawbc_data.sim.sensing import ring_relief
 from tawbc_data.sim.terrain import TERRAIN_TYPES
 
@@ -50,12 +50,13 @@ def test_with_beta_one_and_one_beta_expert_that_expert_drives_everywhere(tmp_pat
     assert json.loads((tmp_path / "ds" / "meta" / "tawbc.json").read_text())["collect"]["beta_expert"] == "wbc"
 
 
-@pytest.mark.parametrize("rule", ["paper", "terrain", "planar"])
+@pytest.mark.parametrize("rule", ["paper", "terrain", "planar", "standing"])
 def test_with_beta_one_the_gated_expert_drives(rule, tmp_path, capsys):
     """pi_l drives, but with beta 1 every applied mean is the gated expert's label. By the
     paper's rule that is pi_s's under a standing command (I(s) = 1 on any ground) and pi_l's
     while walking on the stairs; by the terrain rule pi_l's wherever the ground is not flat; by the
-    planar rule pi_s's also when standing on the stairs tile's flat platform, pi_l's among its steps."""
+    planar rule pi_s's also when standing on the stairs tile's flat platform, pi_l's among its steps;
+    by the standing rule pi_s's only when standing on planar ground."""
     assert main(["--expert", "loco", "--terrain", "stairs_up", "--levels", "3", "--seed", "6", "--episode-seconds", "11",
                  "--episodes", "2", "--standing-share", "0.5", "--beta", "1", "--gate", rule,
                  "--out", str(tmp_path / "ds")]) == 0  # fmt: skip
@@ -65,8 +66,8 @@ def test_with_beta_one_the_gated_expert_drives(rule, tmp_path, capsys):
     wbc, loco = np.asarray(fr[F.LABEL_MEAN["wbc"]]), np.asarray(fr[F.LABEL_MEAN["loco"]])
     standing = BaseCommand.standing_rows(np.asarray(fr[F.BASE_COMMAND]))
     planar = ring_relief(np.asarray(fr[F.OBS_EXTERO]).reshape(-1, 4, 50)) < PLANAR_RELIEF
-    gate = {"paper": logged, "terrain": flat, "planar": flat | (standing & planar)}[rule]
-    if rule == "planar":  # the episodes stand both on the platform and among the steps
+    gate = {"paper": logged, "terrain": flat, "planar": flat | (standing & planar), "standing": standing & planar}[rule]
+    if rule in RING_RULES:  # the episodes stand both on the platform and among the steps
         assert (standing & planar & ~flat).any() and (standing & ~planar & ~flat).any()
     np.testing.assert_array_equal(fr[F.ACTION_MEAN][gate], wbc[gate])
     np.testing.assert_array_equal(fr[F.ACTION_MEAN][~gate], loco[~gate])
@@ -81,8 +82,9 @@ def test_with_beta_one_the_gated_expert_drives(rule, tmp_path, capsys):
     assert not (tmp_path / "x").exists()
     with pytest.raises(ValueError, match="gate rule 'stairs' is unknown"):
         CollectConfig(driver="loco", gate="stairs")
-    with pytest.raises(ValueError, match="gate rule 'planar' needs the foot rings"):
-        CollectConfig(driver="loco", gate="planar", exteroception="grid")
+    for ring_rule in RING_RULES:
+        with pytest.raises(ValueError, match=f"gate rule '{ring_rule}' needs the foot rings"):
+            CollectConfig(driver="loco", gate=ring_rule, exteroception="grid")
 
 
 def test_a_frame_restores_from_its_simulator_state(small_dataset):

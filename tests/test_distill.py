@@ -18,6 +18,7 @@ from distill.policy import RunDirError, StudentPolicy, load_student, save_studen
 from distill.train import TrainConfig, fit, init_student, validate
 from tawbc_data.dataset import features as F
 from tawbc_data.dataset import load
+from tawbc_data.sim.env import RING_RULES
 from tawbc_data.sim.sensing import RING_COUNTS
 
 
@@ -389,10 +390,11 @@ def test_bad_training_options_exit_with_one_clear_error(option, value, message, 
     assert not (tmp_path / "run").exists()
 
 
-def test_the_planar_gate_without_foot_rings_exits_with_one_clear_error(tmp_path, capsys):
-    args = ["--dataset", str(tmp_path), "--out", str(tmp_path / "run"), "--gate", "planar", "--terrain-encoder", "grid"]
+@pytest.mark.parametrize("rule", RING_RULES)
+def test_a_gate_on_the_ground_without_foot_rings_exits_with_one_clear_error(rule, tmp_path, capsys):
+    args = ["--dataset", str(tmp_path), "--out", str(tmp_path / "run"), "--gate", rule, "--terrain-encoder", "grid"]
     assert distill_main(args) == 2
-    assert "--gate planar needs the foot rings" in capsys.readouterr().err
+    assert f"--gate {rule} needs the foot rings" in capsys.readouterr().err
     assert not (tmp_path / "run").exists()
 
 

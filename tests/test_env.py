@@ -162,8 +162,11 @@ def test_the_gate_rules_of_logged_frames():
     assert frame_gate(terrain, command, "terrain").tolist() == [True, True, False, False, False, False, False]
     assert frame_gate(terrain, command, "planar", rings).tolist() == [True, True, False, False, False, True, True]
     assert frame_gate(terrain, command, "planar", rings.reshape(7, 200)).tolist() == [True, True, False, False, False, True, True]
-    with pytest.raises(ValueError, match="gate rule 'planar' needs the foot rings"):
-        frame_gate(terrain, command, "planar")
+    # walking on flat ground goes to pi_l as well
+    assert frame_gate(terrain, command, "standing", rings).tolist() == [False, True, False, False, False, True, True]
+    for rule in ("planar", "standing"):
+        with pytest.raises(ValueError, match=f"gate rule '{rule}' needs the foot rings"):
+            frame_gate(terrain, command, rule)
     with pytest.raises(ValueError, match="gate rule 'x' is unknown"):
         frame_gate(terrain, command, "x")
 

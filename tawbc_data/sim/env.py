@@ -536,7 +536,7 @@ class B2Z1Env(gym.Env):
     def gate_by(self, rule: str) -> int:
         """I(s) of the current state by one of ``GATE_RULES``."""
         planar = None  # the relief only where the rule reads it: env.gate runs on every step
-        if rule == "planar" and self._foot_centric:
+        if rule in RING_RULES and self._foot_centric:
             planar = bool(ring_relief(self.extero) < PLANAR_RELIEF)
         return int(gate_rule(self.terrain_type in QUASI_LEVEL_TYPES, self.base_command.standing, rule, planar))
 
@@ -610,14 +610,17 @@ class B2Z1Env(gym.Env):
 # which expert labels a frame in the terrain-gated KL: I(s) = 1 (pi_s) or 0 (pi_l), by rule.
 # Frames log the terrain type and the base command, so any rule applies to any dataset.
 # "paper" is the paper's indicator and what the env logs as the gate; the others are experiments on
-# it (docs/RESULTS.md, thirty-second and thirty-third sessions). Only "planar" looks at the ground itself,
-# so that a flat spawn platform on a stairs tile gets the labels of flat ground.
+# it (docs/RESULTS.md, thirty-second, thirty-third and thirty-sixth sessions). Only "planar" and "standing"
+# look at the ground itself, so that a flat spawn platform on a stairs tile gets the labels of flat ground.
 GATE_RULES: dict[str, str] = {
     "paper": "quasi-level ground or a standing base command",
     "terrain": "quasi-level ground alone: pi_l labels standing on the stairs, slopes and steps",
     "planar": "quasi-level ground, or a standing command where the ground around every foot is planar: pi_l labels "
     "standing among step edges, pi_s standing on slopes and on the flat platforms of any terrain",
+    "standing": "a standing command where the ground around every foot is planar: pi_l labels all walking, on "
+    "quasi-level ground too, and standing among step edges",
 }
+RING_RULES = ("planar", "standing")  # the rules that read the foot rings (sensing.ring_relief)
 GATE_RULES_HELP = "; ".join(f"{name}: {text}" for name, text in GATE_RULES.items())
 # who teaches a frame: the gated expert (pi_s where I(s) = 1, pi_l elsewhere), or one expert for every
 # frame (the paper's ablation (e), no distillation): the labels of tawbc-distill and the DAgger mixing
@@ -627,27 +630,39 @@ PLANAR_RELIEF = 0.03  # m: ground is planar for the "planar" rule below this sen
 
 def gate_rule(quasi_level, standing, rule: str = "paper", planar=None):
     """I(s) from whether the ground is quasi-level, whether the base command stands and, for the
-    "planar" rule, whether the ground around the feet is planar: bools, or bool arrays of frames."""
+    rules of ``RING_RULES``, whether the ground around the feet is planar: bools, or bool arrays of frames."""
     if rule == "paper":
         return quasi_level | standing
     if rule == "terrain":
         return quasi_level
+    if rule in RING_RULES and planar is None:
+        raise ValueError(f"gate rule {rule!r} needs the foot rings (exteroception 'rings')")
     if rule == "planar":
-        if planar is None:
-            raise ValueError("gate rule 'planar' needs the foot rings (exteroception 'rings')")
         return quasi_level | (standing & planar)
+    if rule == "standing":
+        return standing & planar
     raise ValueError(f"gate rule {rule!r} is unknown; allowed: {', '.join(GATE_RULES)}")
 
 
 def frame_gate(terrain_type: np.ndarray, base_command: np.ndarray, rule: str = "paper", rings=None) -> np.ndarray:
     """I(s) of logged frames, (N,) bool, from their terrain type indices, base commands and, for the
-    "planar" rule, their foot rings (N, 200) or (N, 4, 50) (None for frames of the base grid)."""
+    rules of ``RING_RULES``, their foot rings (N, 200) or (N, 4, 50) (None for frames of the base grid)."""
     quasi_level = np.isin(np.asarray(terrain_type).reshape(-1), [TERRAIN_TYPES.index(t) for t in QUASI_LEVEL_TYPES])
     standing = BaseCommand.standing_rows(np.asarray(base_command).reshape(-1, 2))
     planar = None  # the relief only where the rule reads it: every dataset load calls this
-    if rule == "planar" and rings is not None:
+    if rule in RING_RULES and rings is not None:
         planar = ring_relief(np.asarray(rings).reshape(-1, 4, POINTS_PER_FOOT)) < PLANAR_RELIEF
     return gate_rule(quasi_level, standing, rule, planar)
 
 
-__all__ = ["GATE_RULES", "GATE_RULES_HELP", "PLANAR_RELIEF", "TEACHERS", "B2Z1Env", "EnvConfig", "frame_gate", "gate_rule"]
+__all__ = [
+    "GATE_RULES",
+    "GATE_RULES_HELP",
+    "PLANAR_RELIEF",
+    "RING_RULES",
+    "TEACHERS",
+    "B2Z1Env",
+    "EnvConfig",
+    "frame_gate",
+    "gate_rule",
+]
