@@ -4,7 +4,8 @@
 # rule for I(s): GATE=terrain (tawbc-distill --gate) hands pi_l the frames that stand on the stairs, slopes
 # and steps, which the paper's rule gives pi_s (docs/RESULTS.md, thirty-second session); GATE=planar hands
 # pi_l only the frames that stand where the ground around the feet is not planar, among step edges
-# (thirty-third session, E=runs/s35 REUSE=runs/s31r GATE=planar). Everything else
+# (thirty-third session, E=runs/s35 REUSE=runs/s31r GATE=planar); GATE=standing gives pi_s only the frames
+# that stand on planar ground, and pi_l every walking frame (thirty-sixth, E=runs/s38). Everything else
 # is that run's: REUSE (its run directory, e.g. runs/s31r) hard-links its pi_s, pi_l and stairs collections,
 # so only the students and the DAgger rounds are new (whose gated expert follows the same rule). Then
 # issue 5's cells, pi_s's quasi-level protocol, the standing workspace and the mixed course, as the
