@@ -13,7 +13,7 @@ import tawbc_data  # noqa: F401  (registers the env)
 from tawbc_data.sim import mjcf
 from tawbc_data.sim import robot as R
 from tawbc_data.sim.commands import GOAL_MODES, BaseCommand
-from tawbc_data.sim.env import FRICTION_RANGE, MOTOR_STRENGTH_RANGE, PAYLOAD_RANGE, B2Z1Env, EnvConfig, frame_gate
+from tawbc_data.sim.env import FRICTION_RANGE, MOTOR_STRENGTH_RANGE, PAYLOAD_RANGE, RING_RULES, B2Z1Env, EnvConfig, frame_gate
 from tawbc_data.sim.gait import phase_from_signal
 from tawbc_data.sim.observation import PROPRIO_DIM, PROPRIO_SLICES
 from tawbc_data.sim.rewards import REWARD_WEIGHTS
@@ -164,7 +164,7 @@ def test_the_gate_rules_of_logged_frames():
     assert frame_gate(terrain, command, "planar", rings.reshape(7, 200)).tolist() == [True, True, False, False, False, True, True]
     # walking on flat ground goes to pi_l as well
     assert frame_gate(terrain, command, "standing", rings).tolist() == [False, True, False, False, False, True, True]
-    for rule in ("planar", "standing"):
+    for rule in RING_RULES:
         with pytest.raises(ValueError, match=f"gate rule '{rule}' needs the foot rings"):
             frame_gate(terrain, command, rule)
     with pytest.raises(ValueError, match="gate rule 'x' is unknown"):

@@ -625,7 +625,7 @@ GATE_RULES_HELP = "; ".join(f"{name}: {text}" for name, text in GATE_RULES.items
 # who teaches a frame: the gated expert (pi_s where I(s) = 1, pi_l elsewhere), or one expert for every
 # frame (the paper's ablation (e), no distillation): the labels of tawbc-distill and the DAgger mixing
 TEACHERS = ("gated", "wbc", "loco")
-PLANAR_RELIEF = 0.03  # m: ground is planar for the "planar" rule below this sensing.ring_relief (flat noise: 0.01)
+PLANAR_RELIEF = 0.03  # m: ground is planar for the RING_RULES below this sensing.ring_relief (flat noise: 0.01)
 
 
 def gate_rule(quasi_level, standing, rule: str = "paper", planar=None):
