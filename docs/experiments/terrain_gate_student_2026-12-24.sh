@@ -9,7 +9,8 @@
 # is that run's: REUSE (its run directory, e.g. runs/s31r) hard-links its pi_s, pi_l and stairs collections,
 # so only the students and the DAgger rounds are new (whose gated expert follows the same rule). Then
 # issue 5's cells, pi_s's quasi-level protocol, the standing workspace and the mixed course, as the
-# reference recipe runs them. LABELS=wbc|loco (tawbc-distill --labels) trains the no-distillation ablation (e)
+# reference recipe runs them. EXTRA adds tawbc-distill options to every stage (thirty-seventh session,
+# E=runs/s39 REUSE=runs/s31r GATE=standing EXTRA="--dagger-standing-share 0.4"). LABELS=wbc|loco (tawbc-distill --labels) trains the no-distillation ablation (e)
 # instead: one expert labels every frame and acts on the DAgger rounds' mixed steps (thirty-fourth session,
 # E=runs/s36e REUSE=runs/s31r GATE=paper LABELS=wbc; thirty-fifth, E=runs/s37e ... LABELS=loco). From the
 # repository root; alone on the AMD EPYC's 2 cores about 90 minutes of training and 35 of evaluation.
@@ -20,6 +21,7 @@ E=${E:-runs/terrain_gate_student}
 REUSE=${REUSE:?set REUSE to a finished run of the twenty-ninth session recipe}
 GATE=${GATE:-terrain}
 LABELS=${LABELS:-gated}
+EXTRA=${EXTRA:-}
 mkdir -p "$E/student10/rollouts"
 for d in wbc loco; do
   [[ -d "$E/student10/rollouts/$d" ]] || cp -al "$REUSE/student10/rollouts/$d" "$E/student10/rollouts/$d"
@@ -32,4 +34,4 @@ for d in wbc loco; do
 done
 $B/tawbc-collect --expert loco --beta 0 --standing-share 0.5 --terrain stairs_up,stairs_down --levels 2-9 \
   --episodes 480 --episode-seconds 20 --seed 977 --workers 2 --resume --out "$E/loco_stairs"
-DISTILL_ARGS="--dataset $E/loco_stairs --gate $GATE --labels $LABELS" E=$E docs/experiments/student_on_shin_trot_2026-12-18.sh
+DISTILL_ARGS="--dataset $E/loco_stairs --gate $GATE --labels $LABELS $EXTRA" E=$E docs/experiments/student_on_shin_trot_2026-12-18.sh
