@@ -11,7 +11,8 @@
 # issue 5's cells, pi_s's quasi-level protocol, the standing workspace and the mixed course, as the
 # reference recipe runs them. EXTRA adds tawbc-distill options to every stage (thirty-seventh session,
 # E=runs/s39 REUSE=runs/s31r GATE=standing EXTRA="--dagger-standing-share 0.4"). LABELS=wbc|loco
-# (tawbc-distill --labels) trains the no-distillation ablation (e) instead: one expert labels every frame and acts on the DAgger rounds' mixed steps (thirty-fourth session,
+# (tawbc-distill --labels) trains the no-distillation ablation (e) instead: one expert labels every frame
+# and acts on the DAgger rounds' mixed steps (thirty-fourth session,
 # E=runs/s36e REUSE=runs/s31r GATE=paper LABELS=wbc; thirty-fifth, E=runs/s37e ... LABELS=loco). From the
 # repository root; alone on the AMD EPYC's 2 cores about 90 minutes of training and 35 of evaluation.
 # Usage: E=runs/s34 REUSE=runs/s31r docs/experiments/terrain_gate_student_2026-12-24.sh
