@@ -20,7 +20,7 @@ from tawbc_data.collect import parse_levels, parse_terrain
 from tawbc_data.dataset import DatasetError
 from tawbc_data.dataset.meta import atomic_write_json
 from tawbc_data.sim.commands import GOAL_MODES, STANDING_SHARE
-from tawbc_data.sim.env import GATE_RULES, GATE_RULES_HELP, RING_RULES
+from tawbc_data.sim.env import GATE_RULES, GATE_RULES_HELP, RING_RULES, WALKING_GATE_HELP
 
 DAGGER_DIR = "dagger"
 
@@ -49,6 +49,7 @@ def build_parser() -> argparse.ArgumentParser:
         choices=GATE_RULES,
         help=f"rule of I(s) for the gated labels and the DAgger mixing (default paper). {GATE_RULES_HELP}",
     )
+    p.add_argument("--walking-gate", type=float, default=0.0, metavar="W", help=WALKING_GATE_HELP)
     p.add_argument(
         "--actor-latent",
         default="privileged",
@@ -142,6 +143,7 @@ def main(argv: list[str] | None = None) -> int:
             lr=args.lr,
             labels=args.labels,
             gate=args.gate,
+            walking_gate=args.walking_gate,
             actor_latent=args.actor_latent,
             weight_decay=args.weight_decay,
             keep_best_epoch=args.keep_best_epoch,
@@ -216,8 +218,8 @@ def run_distill(args, student_cfg: StudentConfig, train_cfg: TrainConfig, eval_l
     sources = list(datasets)
 
     def load_data(paths: list) -> DistillData:
-        cfg = student_cfg
-        return DistillData.from_paths(paths, cfg.history, cfg.exteroception, cfg.privileged, train_cfg.gate)
+        cfg, gate = student_cfg, (train_cfg.gate, train_cfg.walking_gate)
+        return DistillData.from_paths(paths, cfg.history, cfg.exteroception, cfg.privileged, *gate)
 
     data = load_data(sources)
     train_idx, val_idx = data.episode_split(train_cfg.val_fraction, train_cfg.seed)
@@ -283,6 +285,7 @@ def _collect_round(args, run: Run, r: int, beta: float, dagger: Path) -> None:
         beta=beta,
         standing_share=args.dagger_standing_share,
         gate=run.train_cfg.gate,
+        walking_gate=run.train_cfg.walking_gate,
         beta_expert=run.train_cfg.labels,  # ablation e: the one teacher also acts on the mixed steps
     )
     log(f"round {r}: {todo} DAgger episodes, beta {beta:.3f}")

@@ -1,7 +1,8 @@
 """Training tensors from collected datasets: inputs, both experts' labels, the gate, masks.
 
 The gate I(s) of each frame comes from its logged terrain type and base command by the
-chosen rule (``sim.env.GATE_RULES``; the paper's one reproduces the gate the env logs).
+chosen rule (``sim.env.GATE_RULES``; the paper's one reproduces the gate the env logs), a float
+between 0 and 1 on the frames of a walking gate (``sim.env.gate_rule``).
 
 Frames within ``FALL_MARGIN_S`` of the end of an episode that ended in a fall get weight 0:
 once a fall is under way no action recovers it, and the experts' labels there would teach
@@ -54,7 +55,13 @@ class DistillData:
     """All frames of the given datasets as tensors, indexable by frame."""
 
     def __init__(
-        self, frames: Frames, history: int, privileged: str = "physics", gate: str = "paper", exteroception: str = "rings"
+        self,
+        frames: Frames,
+        history: int,
+        privileged: str = "physics",
+        gate: str = "paper",
+        exteroception: str = "rings",
+        walking_gate: float = 0.0,
     ):
         self.frames = frames
         c = frames.columns
@@ -69,7 +76,8 @@ class DistillData:
         self.history_length = history
         self.first_row = torch.from_numpy(np.repeat(frames.episode_start, frames.episode_length))
         rings = c[F.OBS_EXTERO] if exteroception == "rings" else None
-        self.gate = torch.from_numpy(frame_gate(c[F.TERRAIN_TYPE], c[F.BASE_COMMAND], gate, rings).astype(np.float32))
+        gates = frame_gate(c[F.TERRAIN_TYPE], c[F.BASE_COMMAND], gate, rings, walking_gate)
+        self.gate = torch.from_numpy(gates.astype(np.float32))
         self.wbc = (t(F.LABEL_MEAN["wbc"]), t(F.LABEL_STD["wbc"]))
         self.loco = (t(F.LABEL_MEAN["loco"]), t(F.LABEL_STD["loco"]))
         self.weight = torch.from_numpy(fall_mask(frames).astype(np.float32))
@@ -82,6 +90,7 @@ class DistillData:
         exteroception: str = "rings",
         privileged: str = "physics",
         gate: str = "paper",
+        walking_gate: float = 0.0,
     ) -> DistillData:
         """Every frame under ``paths``; each episode's exteroception must be the student's
         (the foot rings and the base grid have the same width, so nothing else would tell)."""
@@ -93,7 +102,7 @@ class DistillData:
                     f"{e.get('exteroception')!r}, this student reads {exteroception!r}; collect with "
                     f"tawbc-collect --exteroception {exteroception}"
                 )
-        return cls(frames, history, privileged, gate, exteroception)
+        return cls(frames, history, privileged, gate, exteroception, walking_gate)
 
     def __len__(self) -> int:
         return len(self.proprio)

@@ -30,7 +30,7 @@ from distill.loss import LABEL_MODES, distill_loss, gated_target, gaussian_kl, r
 from distill.networks import Student, StudentConfig
 from distill.policy import MODEL_FILE, RUN_FILE, StudentPolicy, save_student
 from tawbc_data.dataset.meta import atomic_write_json
-from tawbc_data.sim.env import GATE_RULES
+from tawbc_data.sim.env import check_gate
 
 # What the actor sees in training. "privileged": z^p, as ROA trains its actor (Deep WBC); the
 # history reaches the actor only through the estimate of z^p, so only what the privileged state
@@ -51,6 +51,7 @@ class TrainConfig:
     val_fraction: float = 0.1
     labels: str = "gated"  # or "wbc" / "loco": one expert labels everything (ablation e)
     gate: str = "paper"  # the rule of I(s) for the gated labels and the DAgger mixing (sim.env.GATE_RULES)
+    walking_gate: float = 0.0  # I(s) of walking on quasi-level ground under the "standing" rule (sim.env.gate_rule)
     actor_latent: str = "privileged"  # the latent the actor is trained on (ACTOR_LATENTS)
     weight_decay: float = 0.0  # AdamW's decoupled decay of the weight matrices (biases and log-std exempt)
     keep_best_epoch: bool = False  # end each fit on the epoch of lowest validation KL (deployed), not the last
@@ -62,8 +63,7 @@ class TrainConfig:
             raise ValueError(f"actor_latent {self.actor_latent!r} is unknown; allowed: {', '.join(ACTOR_LATENTS)}")
         if self.labels not in LABEL_MODES:
             raise ValueError(f"labels {self.labels!r} is unknown; allowed: {', '.join(LABEL_MODES)}")
-        if self.gate not in GATE_RULES:
-            raise ValueError(f"gate rule {self.gate!r} is unknown; allowed: {', '.join(GATE_RULES)}")
+        check_gate(self.gate, self.walking_gate)
         for name in ("epochs", "batch_size", "threads"):
             if getattr(self, name) < 1:
                 raise ValueError(f"{name} {getattr(self, name)} is out of range; allowed: >= 1")

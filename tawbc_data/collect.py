@@ -35,7 +35,16 @@ from tawbc_data.dataset.meta import PER_EPISODE_ENV_KEYS, DatasetError
 from tawbc_data.experts import POLICY_NAMES, is_policy_spec, load_policy, make_policy, policy_exteroception
 from tawbc_data.experts.protocol import batch_obs
 from tawbc_data.sim.commands import GOAL_MODES, STANDING_SHARE
-from tawbc_data.sim.env import GATE_RULES, GATE_RULES_HELP, RING_RULES, TEACHERS, B2Z1Env, EnvConfig
+from tawbc_data.sim.env import (
+    GATE_RULES,
+    GATE_RULES_HELP,
+    RING_RULES,
+    TEACHERS,
+    WALKING_GATE_HELP,
+    B2Z1Env,
+    EnvConfig,
+    check_gate,
+)
 from tawbc_data.sim.mjcf import CONTROL_DT, mjcf_hash
 from tawbc_data.sim.observation import EXTERO_MODES
 from tawbc_data.sim.replay import course_meta
@@ -80,6 +89,7 @@ class CollectConfig:
     standing_share: float = STANDING_SHARE  # of the base commands: standing (more standing reach data when higher)
     beta: float = 0.0  # DAgger: per step, the beta expert's mean replaces the driver's with this probability
     gate: str = "paper"  # the rule that picks the gated expert (sim.env.GATE_RULES)
+    walking_gate: float = 0.0  # I(s) of walking on quasi-level ground under the "standing" rule (sim.env.gate_rule)
     beta_expert: str = "gated"  # who acts on the mixed steps: the gated expert, or one expert (sim.env.TEACHERS)
 
     def __post_init__(self):
@@ -89,8 +99,7 @@ class CollectConfig:
             )
         if not 0.0 <= self.beta <= 1.0:
             raise ValueError(f"beta {self.beta} is out of range; allowed: 0 to 1")
-        if self.gate not in GATE_RULES:
-            raise ValueError(f"gate rule {self.gate!r} is unknown; allowed: {', '.join(GATE_RULES)}")
+        check_gate(self.gate, self.walking_gate)
         if self.beta_expert not in TEACHERS:
             raise ValueError(f"beta expert {self.beta_expert!r} is unknown; allowed: {', '.join(TEACHERS)}")
         parse_terrain(self.terrain)
@@ -252,7 +261,10 @@ def run_episode(config: CollectConfig, spec: EpisodeSpec) -> EpisodeResult:
         if config.beta > 0 and mix_rng.random() < config.beta:  # DAgger mixing: the gated expert (or one) acts
             teacher = config.beta_expert
             if teacher == "gated":
-                teacher = "wbc" if env.gate_by(config.gate) else "loco"
+                gate = env.gate_by(config.gate, config.walking_gate)
+                if 0 < gate < 1:  # a walking gate: pi_s acts with probability I(s)
+                    gate = float(mix_rng.random() < gate)
+                teacher = "wbc" if gate else "loco"
             mean = labels[teacher][0][0]
         eps = noise.step()
         frame = {**observed_state(obs, info, env), F.ACTION: mean + eps, F.ACTION_MEAN: mean, F.ACTION_NOISE: eps}
@@ -441,6 +453,7 @@ def build_parser() -> argparse.ArgumentParser:
         choices=GATE_RULES,
         help=f"rule of I(s) for the gated expert (default paper). {GATE_RULES_HELP}",
     )
+    p.add_argument("--walking-gate", type=float, default=0.0, metavar="W", help=WALKING_GATE_HELP)
     p.add_argument(
         "--beta-expert",
         default="gated",
@@ -488,6 +501,7 @@ def config_from_args(args: argparse.Namespace) -> CollectConfig:
         standing_share=args.standing_share,
         beta=args.beta,
         gate=args.gate,
+        walking_gate=args.walking_gate,
         beta_expert=args.beta_expert,
     )
 

@@ -50,6 +50,27 @@ def test_with_beta_one_and_one_beta_expert_that_expert_drives_everywhere(tmp_pat
     assert json.loads((tmp_path / "ds" / "meta" / "tawbc.json").read_text())["collect"]["beta_expert"] == "wbc"
 
 
+def test_under_a_walking_gate_pi_s_acts_on_that_share_of_the_mixed_walking_steps(tmp_path):
+    """Walking on flat ground with beta 1 and the standing rule: pi_l acts on every step at walking gate 0,
+    pi_s on about half of them at 0.5, drawn per step."""
+    shares = {}
+    for w in (0.0, 0.5):
+        config = CollectConfig(driver="loco", terrain="flat", levels=(0, 0), seed=5, episode_length_s=4.0,
+                               standing_share=0.0, beta=1.0, gate="standing", walking_gate=w)  # fmt: skip
+        collect(config, tmp_path / f"ds{w}", episodes=1, progress=False)
+        fr = load(tmp_path / f"ds{w}")
+        wbc, loco = np.asarray(fr[F.LABEL_MEAN["wbc"]]), np.asarray(fr[F.LABEL_MEAN["loco"]])
+        differ = np.abs(wbc - loco).max(1) > 1e-3  # the frames that tell who acted
+        assert differ.mean() > 0.9
+        by_wbc = (np.asarray(fr[F.ACTION_MEAN]) == wbc).all(1)[differ]
+        assert (by_wbc | (np.asarray(fr[F.ACTION_MEAN]) == loco).all(1)[differ]).all()  # one expert or the other
+        assert not BaseCommand.standing_rows(np.asarray(fr[F.BASE_COMMAND])).any()
+        shares[w] = by_wbc.mean()
+        assert json.loads((tmp_path / f"ds{w}" / "meta" / "tawbc.json").read_text())["collect"]["walking_gate"] == w
+    assert shares[0.0] == 0.0
+    assert 0.3 < shares[0.5] < 0.7  # 200 draws: 4 standard deviations either side of 0.5
+
+
 @pytest.mark.parametrize("rule", ["paper", "terrain", "planar", "standing"])
 def test_with_beta_one_the_gated_expert_drives(rule, tmp_path, capsys):
     """pi_l drives, but with beta 1 every applied mean is the gated expert's label. By the

@@ -49,6 +49,20 @@ def test_the_gate_picks_the_teacher():
     assert float(distill_loss(student_mean, std, gate, wbc, loco, weight=w)) == pytest.approx(0.0, abs=1e-6)
 
 
+def test_a_walking_gate_between_0_and_1_pulls_the_student_between_the_experts():
+    """With I(s) = w the loss is least where the student's mean is w mu_s + (1 - w) mu_l (equal stds)."""
+    n, std, w = 3, torch.full((3, 12), 0.2), 0.25
+    wbc, loco = (torch.zeros(n, 12), std), (torch.ones(n, 12), std)
+    gate = torch.full((n,), w)
+    between = torch.full((n, 12), w * 0.0 + (1 - w) * 1.0, requires_grad=True)
+    distill_loss(between, std, gate, wbc, loco).backward()
+    assert float(between.grad.abs().max()) == pytest.approx(0.0, abs=1e-6)
+    for elsewhere in (0.5, 1.0):  # the gate rounded to either expert's labels is not the optimum
+        mean = torch.full((n, 12), elsewhere, requires_grad=True)
+        distill_loss(mean, std, gate, wbc, loco).backward()
+        assert float(mean.grad.abs().min()) > 0.1
+
+
 def test_ring_convolutions_are_circular_and_shift_equivariant():
     enc = RingEncoder(StudentConfig())
     conv = enc.convs[0]
@@ -352,6 +366,7 @@ BAD_OPTIONS = [
     ("--dagger-terrain", "0", "--dagger-terrain: terrain '0' is unknown"),
     ("--eval-terrain", "0", "--eval-terrain: terrain '0' is unknown"),
     ("--dagger-standing-share", "1.5", "--dagger-standing-share 1.5 is out of range"),
+    ("--walking-gate", "0.5", "a walking gate needs a rule that gives walking on quasi-level ground to pi_l"),
     ("--actor-hidden", "64,x", "--actor-hidden '64,x' is invalid"),
     ("--actor-hidden", "64,0", "actor_hidden (64, 0) is invalid"),
 ]
@@ -377,6 +392,13 @@ def test_the_gate_rule_is_kept_by_the_run_reaches_its_dagger_rounds_and_is_check
     assert json.loads((out / "dagger" / "meta" / "tawbc.json").read_text())["collect"]["gate"] == "terrain"
     capsys.readouterr()
     assert distill_main([*args, *dagger, "--resume"]) == 1  # the paper's rule is another setting
+    assert "the run was started with other settings" in capsys.readouterr().err
+    soft = tmp_path / "walking_gate"  # the walking gate travels with the rule
+    assert distill_main([*args[:3], str(soft), *args[4:], *dagger, "--gate", "standing", "--walking-gate", "0.5"]) == 0
+    assert json.loads((soft / "run.json").read_text())["training"]["walking_gate"] == 0.5
+    assert json.loads((soft / "dagger" / "meta" / "tawbc.json").read_text())["collect"]["walking_gate"] == 0.5
+    capsys.readouterr()
+    assert distill_main([*args[:3], str(soft), *args[4:], *dagger, "--gate", "standing", "--resume"]) == 1
     assert "the run was started with other settings" in capsys.readouterr().err
     one = tmp_path / "one_teacher"  # ablation e: the one teacher also acts on the DAgger round's mixed steps
     assert distill_main([*args[:3], str(one), *args[4:], *dagger, "--labels", "wbc"]) == 0

@@ -164,6 +164,14 @@ def test_the_gate_rules_of_logged_frames():
     assert frame_gate(terrain, command, "planar", rings.reshape(7, 200)).tolist() == [True, True, False, False, False, True, True]
     # walking on flat ground goes to pi_l as well
     assert frame_gate(terrain, command, "standing", rings).tolist() == [False, True, False, False, False, True, True]
+    # a walking gate: walking on quasi-level ground (the first frame) gets I(s) = w, the rest is the rule's
+    soft = frame_gate(terrain, command, "standing", rings, walking_gate=0.3)
+    assert soft.tolist() == pytest.approx([0.3, 1.0, 0.0, 0.0, 0.0, 1.0, 1.0])
+    assert frame_gate(terrain, command, "standing", rings, walking_gate=1.0).tolist() == [1, 1, 0, 0, 0, 1, 1]
+    with pytest.raises(ValueError, match="a walking gate needs a rule that gives walking on quasi-level ground to pi_l"):
+        frame_gate(terrain, command, "paper", walking_gate=0.3)
+    with pytest.raises(ValueError, match=r"walking gate 1\.5 is out of range; allowed: 0 to 1"):
+        frame_gate(terrain, command, "standing", rings, walking_gate=1.5)
     for rule in RING_RULES:
         with pytest.raises(ValueError, match=f"gate rule '{rule}' needs the foot rings"):
             frame_gate(terrain, command, rule)

@@ -10,7 +10,9 @@
 # so only the students and the DAgger rounds are new (whose gated expert follows the same rule). Then
 # issue 5's cells, pi_s's quasi-level protocol, the standing workspace and the mixed course, as the
 # reference recipe runs them. EXTRA adds tawbc-distill options to every stage (thirty-seventh session,
-# E=runs/s39 REUSE=runs/s31r GATE=standing EXTRA="--dagger-standing-share 0.4"). LABELS=wbc|loco
+# E=runs/s39 REUSE=runs/s31r GATE=standing EXTRA="--dagger-standing-share 0.4"; thirty-eighth, pi_s's walking
+# labels on quasi-level ground weighed by a half: E=runs/s40 REUSE=runs/s40 GATE=standing EXTRA="--walking-gate 0.5",
+# on a fresh collection). LABELS=wbc|loco
 # (tawbc-distill --labels) trains the no-distillation ablation (e) instead: one expert labels every frame
 # and acts on the DAgger rounds' mixed steps (thirty-fourth session,
 # E=runs/s36e REUSE=runs/s31r GATE=paper LABELS=wbc; thirty-fifth, E=runs/s37e ... LABELS=loco). From the
@@ -31,7 +33,7 @@ done
 # the experts' mixed-course runs are deterministic: take REUSE's instead of running them again (8 minutes)
 mkdir -p "$E/mixed20"
 for d in wbc loco; do
-  [[ -d "$E/mixed20/$d" ]] || cp -al "$REUSE/mixed20/$d" "$E/mixed20/$d"
+  [[ -d "$E/mixed20/$d" || ! -d "$REUSE/mixed20/$d" ]] || cp -al "$REUSE/mixed20/$d" "$E/mixed20/$d"
 done
 $B/tawbc-collect --expert loco --beta 0 --standing-share 0.5 --terrain stairs_up,stairs_down --levels 2-9 \
   --episodes 480 --episode-seconds 20 --seed 977 --workers 2 --resume --out "$E/loco_stairs"

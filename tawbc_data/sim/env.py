@@ -531,14 +531,15 @@ class B2Z1Env(gym.Env):
     @property
     def gate(self) -> int:
         """I(s): 1 on quasi-level terrain or under a standing base command (the paper's rule)."""
-        return self.gate_by("paper")
+        return int(self.gate_by("paper"))
 
-    def gate_by(self, rule: str) -> int:
-        """I(s) of the current state by one of ``GATE_RULES``."""
+    def gate_by(self, rule: str, walking_gate: float = 0.0) -> float:
+        """I(s) of the current state by one of ``GATE_RULES`` (see ``gate_rule`` for ``walking_gate``)."""
         planar = None  # the relief only where the rule reads it: env.gate runs on every step
         if rule in RING_RULES and self._foot_centric:
             planar = bool(ring_relief(self.extero) < PLANAR_RELIEF)
-        return int(gate_rule(self.terrain_type in QUASI_LEVEL_TYPES, self.base_command.standing, rule, planar))
+        quasi_level = self.terrain_type in QUASI_LEVEL_TYPES
+        return float(gate_rule(quasi_level, self.base_command.standing, rule, planar, walking_gate))
 
     def _fell(self) -> bool:
         return bool(self._trunk_contact or abs(self.rpy[0]) > ROLL_LIMIT or abs(self.rpy[1]) > PITCH_LIMIT)
@@ -626,11 +627,35 @@ GATE_RULES_HELP = "; ".join(f"{name}: {text}" for name, text in GATE_RULES.items
 # frame (the paper's ablation (e), no distillation): the labels of tawbc-distill and the DAgger mixing
 TEACHERS = ("gated", "wbc", "loco")
 PLANAR_RELIEF = 0.03  # m: ground is planar for the RING_RULES below this sensing.ring_relief (flat noise: 0.01)
+# the rules that give walking on quasi-level ground to pi_l; a walking gate W in (0, 1] gives those frames
+# I(s) = W instead: the loss weighs pi_s's KL by W and pi_l's by 1 - W, and the DAgger mixing lets pi_s act
+# with probability W (docs/RESULTS.md, thirty-eighth session)
+WALKING_GATE_RULES = ("standing",)
+WALKING_GATE_HELP = (
+    "I(s) of walking frames on quasi-level ground under --gate standing (default 0: pi_l labels them; 1: pi_s, as the "
+    "paper's rule; between: both experts' KLs weighed, and on the DAgger mixed steps pi_s acts with that probability)"
+)
 
 
-def gate_rule(quasi_level, standing, rule: str = "paper", planar=None):
+def check_gate(rule: str, walking_gate: float = 0.0) -> None:
+    """One clear ValueError for a gate rule and walking gate that do not go together."""
+    if rule not in GATE_RULES:
+        raise ValueError(f"gate rule {rule!r} is unknown; allowed: {', '.join(GATE_RULES)}")
+    if not 0.0 <= walking_gate <= 1.0:
+        raise ValueError(f"walking gate {walking_gate} is out of range; allowed: 0 to 1")
+    if walking_gate and rule not in WALKING_GATE_RULES:
+        raise ValueError(
+            f"a walking gate needs a rule that gives walking on quasi-level ground to pi_l ({', '.join(WALKING_GATE_RULES)}); "
+            f"gate rule {rule!r} gives it to pi_s"
+        )
+
+
+def gate_rule(quasi_level, standing, rule: str = "paper", planar=None, walking_gate: float = 0.0):
     """I(s) from whether the ground is quasi-level, whether the base command stands and, for the
-    rules of ``RING_RULES``, whether the ground around the feet is planar: bools, or bool arrays of frames."""
+    rules of ``RING_RULES``, whether the ground around the feet is planar: bools, or bool arrays of frames.
+    A ``walking_gate`` above 0 (``WALKING_GATE_RULES`` only) makes it a float: that value on walking frames
+    on quasi-level ground."""
+    check_gate(rule, walking_gate)
     if rule == "paper":
         return quasi_level | standing
     if rule == "terrain":
@@ -639,20 +664,25 @@ def gate_rule(quasi_level, standing, rule: str = "paper", planar=None):
         raise ValueError(f"gate rule {rule!r} needs the foot rings (exteroception 'rings')")
     if rule == "planar":
         return quasi_level | (standing & planar)
-    if rule == "standing":
-        return standing & planar
-    raise ValueError(f"gate rule {rule!r} is unknown; allowed: {', '.join(GATE_RULES)}")
+    gate = standing & planar  # rule == "standing"
+    if not walking_gate:
+        return gate
+    walking = np.logical_and(quasi_level, np.logical_not(standing))  # not ~: the bools may be Python's
+    return np.where(gate, 1.0, np.where(walking, walking_gate, 0.0))
 
 
-def frame_gate(terrain_type: np.ndarray, base_command: np.ndarray, rule: str = "paper", rings=None) -> np.ndarray:
-    """I(s) of logged frames, (N,) bool, from their terrain type indices, base commands and, for the
-    rules of ``RING_RULES``, their foot rings (N, 200) or (N, 4, 50) (None for frames of the base grid)."""
+def frame_gate(
+    terrain_type: np.ndarray, base_command: np.ndarray, rule: str = "paper", rings=None, walking_gate: float = 0.0
+) -> np.ndarray:
+    """I(s) of logged frames, (N,), from their terrain type indices, base commands and, for the
+    rules of ``RING_RULES``, their foot rings (N, 200) or (N, 4, 50) (None for frames of the base grid):
+    bool, or float with a ``walking_gate``."""
     quasi_level = np.isin(np.asarray(terrain_type).reshape(-1), [TERRAIN_TYPES.index(t) for t in QUASI_LEVEL_TYPES])
     standing = BaseCommand.standing_rows(np.asarray(base_command).reshape(-1, 2))
     planar = None  # the relief only where the rule reads it: every dataset load calls this
     if rule in RING_RULES and rings is not None:
         planar = ring_relief(np.asarray(rings).reshape(-1, 4, POINTS_PER_FOOT)) < PLANAR_RELIEF
-    return gate_rule(quasi_level, standing, rule, planar)
+    return gate_rule(quasi_level, standing, rule, planar, walking_gate)
 
 
 __all__ = [
@@ -661,8 +691,11 @@ __all__ = [
     "PLANAR_RELIEF",
     "RING_RULES",
     "TEACHERS",
+    "WALKING_GATE_HELP",
+    "WALKING_GATE_RULES",
     "B2Z1Env",
     "EnvConfig",
+    "check_gate",
     "frame_gate",
     "gate_rule",
 ]
