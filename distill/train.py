@@ -149,7 +149,8 @@ def fit(
 @torch.no_grad()
 def validate(student: Student, data: DistillData, idx: torch.Tensor, labels: str) -> dict:
     """KL to the gated teacher in deployment mode (z_hat from the history), overall and per
-    gate value, and in training mode (z^p) for comparison; frames of falls excluded."""
+    gate value (I = 0, I = 1; the frames of a walking gate between count only overall), and in
+    training mode (z^p) for comparison; frames of falls excluded."""
     if len(idx) == 0:
         return {}
     student.eval()
