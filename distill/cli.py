@@ -218,8 +218,10 @@ def run_distill(args, student_cfg: StudentConfig, train_cfg: TrainConfig, eval_l
     sources = list(datasets)
 
     def load_data(paths: list) -> DistillData:
-        cfg, gate = student_cfg, (train_cfg.gate, train_cfg.walking_gate)
-        return DistillData.from_paths(paths, cfg.history, cfg.exteroception, cfg.privileged, *gate)
+        cfg = student_cfg
+        return DistillData.from_paths(
+            paths, cfg.history, cfg.exteroception, cfg.privileged, train_cfg.gate, train_cfg.walking_gate
+        )
 
     data = load_data(sources)
     train_idx, val_idx = data.episode_split(train_cfg.val_fraction, train_cfg.seed)

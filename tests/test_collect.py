@@ -68,7 +68,7 @@ def test_under_a_walking_gate_pi_s_acts_on_that_share_of_the_mixed_walking_steps
         shares[w] = by_wbc.mean()
         assert json.loads((tmp_path / f"ds{w}" / "meta" / "tawbc.json").read_text())["collect"]["walking_gate"] == w
     assert shares[0.0] == 0.0
-    assert 0.3 < shares[0.5] < 0.7  # 200 draws: 4 standard deviations either side of 0.5
+    assert 0.3 < shares[0.5] < 0.7  # 196 draws: about 4 standard deviations either side of 0.5
 
 
 @pytest.mark.parametrize("rule", ["paper", "terrain", "planar", "standing"])

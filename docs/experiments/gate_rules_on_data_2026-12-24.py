@@ -1,7 +1,8 @@
 """The gate rules on collected datasets: whether the paper's rule, derived from the logged terrain type
 and base command (sim.env.frame_gate), gives back the gate the env logged, and which expert labels the
 standing frames under each rule, of all and of those on planar ground (sensing.ring_relief under
-env.PLANAR_RELIEF: flat tiles, slopes, the flat platforms of any tile). Usage:
+env.PLANAR_RELIEF: flat tiles, slopes, the flat platforms of any tile), and the share of the frames that a
+walking gate reaches (--walking-gate: walking on quasi-level ground; docs/RESULTS.md, thirty-eighth session). Usage:
   .venv/bin/python docs/experiments/gate_rules_on_data_2026-12-24.py DATASET...
 """
 
@@ -36,3 +37,5 @@ for rule in GATE_RULES:
         f"{int((standing & g).sum())}, with pi_l's {int((standing & ~g).sum())}; on planar ground "
         f"{int((on & g).sum())} and {int((on & ~g).sum())}"
     )
+walking = frame_gate(fr[F.TERRAIN_TYPE], fr[F.BASE_COMMAND], "standing", fr[F.OBS_EXTERO], walking_gate=0.5) == 0.5
+print(f"a walking gate reaches {walking.mean():.3f} of the frames")
