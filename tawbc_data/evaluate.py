@@ -37,7 +37,7 @@ from tawbc_data.collect import episode_meta, observed_state, parse_levels, task_
 from tawbc_data.dataset import features as F
 from tawbc_data.dataset import reach_tests
 from tawbc_data.dataset.episode import WRITER_COLUMNS, EpisodeBuffer
-from tawbc_data.experts import POLICY_NAMES, is_policy_spec, load_policy, policy_exteroception
+from tawbc_data.experts import POLICY_NAMES, STUDENT_LATENTS, is_policy_spec, load_policy, policy_exteroception
 from tawbc_data.experts.protocol import batch_obs
 from tawbc_data.sim import robot as R
 from tawbc_data.sim.commands import (
@@ -227,6 +227,7 @@ def reach_test(
     level: int = 0,
     suite: str = "simple",
     goal_orientation: str = "outward",
+    student_latent: str = "deployed",
 ) -> list[dict]:
     """Reach tests, standing or walking (``mode``), or the bottle grasps: one row per target
     (``dataset.reach_tests``' schema). ``terrain`` is a type or ``mix`` (the types in turn,
@@ -253,7 +254,7 @@ def reach_test(
             )
             if env is None or env.config != config:
                 env = B2Z1Env(config)
-                policy = load_policy(policy_name, env.course)
+                policy = load_policy(policy_name, env.course, student_latent)
                 arm_geoms = _arm_geoms(env.model)
         if i % REACH_BLOCK == 0 or info.get("fall"):
             obs, info = env.reset(seed=seed + 1 + i)
@@ -303,7 +304,15 @@ def _sub_log(log: EpisodeLog, start: int, stop: int) -> EpisodeLog:
     return out
 
 
-def mixed_course(policy_name: str, episodes: int, seed: int, level: int, writer=None, goal_orientation: str = "outward") -> dict:
+def mixed_course(
+    policy_name: str,
+    episodes: int,
+    seed: int,
+    level: int,
+    writer=None,
+    goal_orientation: str = "outward",
+    student_latent: str = "deployed",
+) -> dict:
     """The mixed course: standing on the flat tile of the course row ``level``, the robot
     tracks ``MIXED_REACH_GOALS`` EE goals of the FCP sampler (3 s each); then a scripted
     operator walks it along the row (+x) at ``MIXED_SPEED`` across slope up, slope down,
@@ -319,7 +328,7 @@ def mixed_course(policy_name: str, episodes: int, seed: int, level: int, writer=
         goal_orientation=goal_orientation,
     )
     env = B2Z1Env(config)
-    policy = load_policy(policy_name, env.course)
+    policy = load_policy(policy_name, env.course, student_latent)
     row = sorted((t for t in env.course.tiles if t.level == level), key=lambda t: t.centre[0])
     if row[0].kind != "flat":
         raise ValueError(f"the course row of level {level} does not start with a flat tile")
@@ -390,6 +399,8 @@ def _stopped_by(by_level: dict) -> str:
 
 def _markdown(results: dict) -> str:
     lines = [f"# {results['policy']}: tawbc-eval", "", f"seed {results['seed']}, {results['episodes']} episodes per cell", ""]
+    if results.get("student_latent", "deployed") != "deployed":
+        lines += [f"the actor on the {results['student_latent']} latent (a diagnostic, not the deployed student)", ""]
     lines += ["| terrain | level | E_v (m/s) | E_yaw (rad/s) | E_eep (m) | E_eeo (rad) | success | falls "
               "| success, 95 % interval | r_c (%) | pitch range (rad) |"]  # fmt: skip
     lines += ["| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
@@ -449,6 +460,13 @@ def build_parser() -> argparse.ArgumentParser:
         default="outward",
         help="EE goal orientations: outward (default, VBC's) or paper (rpy each U(-pi/2, pi/2) in S)",
     )
+    parser.add_argument(
+        "--student-latent",
+        choices=STUDENT_LATENTS,
+        default="deployed",
+        help="the latent a student's actor gets: deployed (the history's estimate, default) or privileged (ROA's z^p of "
+        "the env's true friction, payload and motor strength: a diagnostic of what the estimate costs, not deployable)",
+    )
     parser.add_argument("--out", required=True, help="output folder for metrics.json and metrics.md")
     parser.add_argument(
         "--log", action="store_true", help="also log every episode as a dataset in <out>/episodes (for tawbc-report)"
@@ -487,6 +505,9 @@ def _check_args(args) -> None:
     for name in ("targets_per_episode", "targets"):
         if getattr(args, name) < 1:
             raise ValueError(f"--{name.replace('_', '-')} {getattr(args, name)} is out of range; allowed: >= 1")
+    if args.student_latent != "deployed" and args.policy in POLICY_NAMES:
+        latent = args.student_latent
+        raise ValueError(f"--student-latent {latent} is for a tawbc-distill run directory, not the expert {args.policy!r}")
     log = Path(args.out) / LOG_DIR
     if args.log and log.exists():
         raise ValueError(f"{log}: an evaluation log is already there; choose another --out or remove it")
@@ -501,7 +522,8 @@ def _log_writer(out: Path, args, extero: str):
     env_config = dataclasses.asdict(config)
     for per_episode in ("terrain", "level", "seed"):
         env_config.pop(per_episode)
-    evaluate = {k: getattr(args, k) for k in ("policy", "terrain", "levels", "episodes", "seed", "targets_per_episode", "suite")}
+    keys = ("policy", "student_latent", "terrain", "levels", "episodes", "seed", "targets_per_episode", "suite")
+    evaluate = {k: getattr(args, k) for k in keys}
     meta = {"fps": F.FPS, "robot_type": ROBOT_TYPE, "env_config": env_config, "evaluate": evaluate}
     return DatasetWriter(out / LOG_DIR, log_features(extero), meta)
 
@@ -520,6 +542,8 @@ def main(argv: list[str] | None = None) -> int:
     out.mkdir(parents=True, exist_ok=True)
     seconds = args.targets_per_episode * EE_GOAL_INTERVAL
     results: dict = {"policy": args.policy, "seed": args.seed, "episodes": args.episodes, "suite": args.suite}
+    if args.student_latent != "deployed":
+        results["student_latent"] = args.student_latent
     results.update(cells={}, l_ter={})
     start = time.perf_counter()
     n_cells, done, episodes_done = len(terrains) * len(levels), 0, 0
@@ -537,7 +561,7 @@ def main(argv: list[str] | None = None) -> int:
                 config = EnvConfig(terrain=terrain, level=level, episode_length_s=seconds, exteroception=extero,
                                    goal_orientation=args.goal_orientation)  # fmt: skip
                 env = B2Z1Env(config)
-                policy = load_policy(args.policy, env.course)
+                policy = load_policy(args.policy, env.course, args.student_latent)
                 logs = []
                 for i in range(args.episodes):
                     seed = args.seed + 1000 * level + i
@@ -555,14 +579,15 @@ def main(argv: list[str] | None = None) -> int:
             results["l_ter"][terrain] = M.terrain_level(per_level)
         if args.mixed_course:
             results["mixed_course"] = mixed_course(
-                args.policy, args.mixed_course, args.seed + 3, args.mixed_level, writer, args.goal_orientation
-            )
+                args.policy, args.mixed_course, args.seed + 3, args.mixed_level, writer, args.goal_orientation,
+                student_latent=args.student_latent,
+            )  # fmt: skip
     finally:
         if writer is not None:
             writer.close()
     rows = []
     where = {"terrain": args.workspace_terrain, "level": args.workspace_level, "suite": args.suite,
-             "goal_orientation": args.goal_orientation}  # fmt: skip
+             "goal_orientation": args.goal_orientation, "student_latent": args.student_latent}  # fmt: skip
     if args.workspace:
         for key, mode, seed in (("V_w_s", "standing", args.seed), ("V_w_w", "walking", args.seed + 1)):
             rows += (new := reach_test(args.policy, args.targets, seed, mode, **where))

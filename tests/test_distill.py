@@ -215,6 +215,48 @@ def test_a_run_dir_policy_runs_its_onnx_export_with_the_same_actions(small_datas
     assert StudentPolicy.from_run_dir(run)._session is None
 
 
+def _priv_row(frames, row: int, friction: float | None = None) -> dict:
+    """The privileged state of the env's info at a logged frame, as a policy is given it."""
+    friction_, payload, strength = (float(v) for v in frames[F.PHYSICS][row])
+    pose, vel = np.asarray(frames[F.BASE_POSE][row], np.float64), np.asarray(frames[F.BASE_VEL][row], np.float64)
+    return {"friction": friction_ if friction is None else friction, "payload": payload, "motor_strength": strength,
+            "base_pos": pose[:3], "base_quat": pose[3:7], "base_lin_vel": vel[:3]}  # fmt: skip
+
+
+@pytest.mark.parametrize("privileged", ["physics", "physics+velocity"])
+def test_the_privileged_latent_gives_the_actor_z_p_of_the_true_state(small_dataset, tmp_path, privileged):
+    data = DistillData.from_paths([small_dataset], 10, privileged=privileged)
+    student = Student(StudentConfig(actor_hidden=(64, 64), adapt_hidden=(64,), privileged=privileged)).eval()
+    student.set_normalization(data.normalization(torch.arange(len(data))))
+    run = tmp_path / "run"
+    save_student(student, run / "model.safetensors")
+    (run / "run.json").write_text(json.dumps({"student": student.cfg.as_json()}))
+    export_onnx(load_student(run), run / "student.onnx")
+    oracle, deployed = StudentPolicy.from_run_dir(run, latent="privileged"), StudentPolicy.from_run_dir(run)
+    assert oracle._session is None and deployed._session is not None  # the export is the deployed student only
+    frames = load(small_dataset, [F.OBS_STATE, F.OBS_EXTERO, F.PHYSICS, F.BASE_POSE, F.BASE_VEL])
+    row = 17
+    obs = {"proprio": frames[F.OBS_STATE][row : row + 1], "extero": frames[F.OBS_EXTERO][row : row + 1]}
+    for policy in (oracle, deployed):
+        policy.reset(1)
+    mean, std = oracle.act(obs, [_priv_row(frames, row)])
+    # the same z^p as training reads from the dataset's columns for this frame
+    b = data.batch(torch.tensor([row]))
+    want = student.actor_mean(b.proprio, b.extero, student.latents(b.history, b.privileged)[1]).detach().numpy()
+    np.testing.assert_allclose(mean, want, atol=1e-5)
+    assert std.shape == (1, 12)
+    # it reads the privileged state it is given; the deployed student ignores it
+    other, _ = oracle.act(obs, [_priv_row(frames, row, friction=0.4)])
+    assert np.abs(other - oracle.act(obs, [_priv_row(frames, row)])[0]).max() > 1e-4
+    first, _ = deployed.act(obs, [_priv_row(frames, row)])
+    deployed.reset(1)
+    np.testing.assert_allclose(deployed.act(obs, [_priv_row(frames, row, friction=0.4)])[0], first, atol=1e-6)
+    with pytest.raises(ValueError, match="latent 'oracle' is unknown; allowed: deployed, privileged"):
+        StudentPolicy(student, latent="oracle")
+    with pytest.raises(ValueError, match="the privileged latent runs in PyTorch"):
+        StudentPolicy(student, onnx_path=run / "student.onnx", latent="privileged")
+
+
 def test_onnx_export_matches_pytorch(small_dataset, tmp_path):
     import onnxruntime as ort
 

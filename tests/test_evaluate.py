@@ -61,6 +61,7 @@ def test_eval_writes_the_papers_metrics(tmp_path):
         (["--policy", "loco", "--levels", "x"], "--levels 'x' is invalid"),
         (["--policy", "loco", "--episodes", "-1"], "--episodes -1 is out of range"),
         (["--policy", "loco", "--mixed-level", "10"], "--mixed-level 10 is out of range"),
+        (["--policy", "wbc", "--student-latent", "privileged"], "--student-latent privileged is for a tawbc-distill run"),
     ],
 )
 def test_bad_input_is_one_line_and_exit_code_2(args, message, tmp_path, capsys):

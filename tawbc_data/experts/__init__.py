@@ -13,6 +13,12 @@ from tawbc_data.experts.wbc import WbcExpert
 from tawbc_data.sim.terrain import Course
 
 POLICY_NAMES: tuple[str, ...] = ("loco", "wbc", "blind-loco", "blind-wbc")
+# The latent a student's actor gets when it acts (distill.policy.StudentPolicy). "deployed": z_hat,
+# the adaptation encoder's estimate from the history, as the student is deployed. "privileged":
+# ROA's z^p of the env's true privileged state (friction, payload, motor strength, and the base
+# velocity where the student was trained with it): not deployable, a diagnostic of what the
+# estimate costs.
+STUDENT_LATENTS: tuple[str, ...] = ("deployed", "privileged")
 
 
 def make_policy(name: str, course: Course | None = None, std_rad: float = DEFAULT_STD_RAD) -> Policy:
@@ -46,15 +52,27 @@ def policy_exteroception(spec: str) -> str:
     return load_config(spec).exteroception
 
 
-def load_policy(spec: str, course: Course | None = None) -> Policy:
-    """A registered policy by name, or the student of a run directory."""
+def load_policy(spec: str, course: Course | None = None, student_latent: str = "deployed") -> Policy:
+    """A registered policy by name, or the student of a run directory; ``student_latent``
+    (``STUDENT_LATENTS``) is the latent its actor gets."""
     if spec in POLICY_NAMES:
+        if student_latent != "deployed":
+            raise ValueError(f"student latent {student_latent!r} is for a tawbc-distill run directory, not the expert {spec!r}")
         return make_policy(spec, course)
     from distill.policy import StudentPolicy, is_run_dir
 
     if not is_run_dir(spec):
         raise ValueError(f"policy {spec!r} is neither one of {', '.join(POLICY_NAMES)} nor a tawbc-distill run directory")
-    return StudentPolicy.from_run_dir(spec)
+    return StudentPolicy.from_run_dir(spec, latent=student_latent)
 
 
-__all__ = ["DEFAULT_STD_RAD", "POLICY_NAMES", "Policy", "is_policy_spec", "load_policy", "make_policy", "policy_exteroception"]
+__all__ = [
+    "DEFAULT_STD_RAD",
+    "POLICY_NAMES",
+    "STUDENT_LATENTS",
+    "Policy",
+    "is_policy_spec",
+    "load_policy",
+    "make_policy",
+    "policy_exteroception",
+]
