@@ -1,14 +1,18 @@
 """How well the student's history estimate z_hat carries the friction (docs/RESULTS.md, thirty-ninth session).
 
-For sampled frames of a dataset, the friction that z_hat implies: the friction on a grid of 0.3-1.3 whose z^p
+For sampled frames of a dataset (all, or the episodes on the training or the validation side of the run's own split,
+``--split``), the friction that z_hat implies: the friction on a grid of 0.3-1.3 whose z^p
 (the privileged encoder's latent, payload and motor strength as they are) lies nearest to z_hat. A sanity check
 recovers the true friction from z^p itself the same way. Prints, per bin of the true friction, the implied one
 (median and 10-90 %) and the mean squared gap |z_hat - z^p|^2 that ROA's adaptation term trains down.
 
     .venv/bin/python docs/experiments/friction_estimate_2026-12-25.py RUN_DIR DATASET [DATASET ...] [--frames N]
+        [--split all|train|val]
 """
 
 import argparse
+import json
+from pathlib import Path
 
 import numpy as np
 import torch
@@ -20,12 +24,16 @@ parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
 parser.add_argument("run")
 parser.add_argument("datasets", nargs="+")
 parser.add_argument("--frames", type=int, default=200_000, help="frames sampled (default 200,000)")
+parser.add_argument("--split", choices=("all", "train", "val"), default="all", help="which episodes of the run's split")
 args = parser.parse_args()
 
 student = load_student(args.run)
 data = DistillData.from_paths(args.datasets, student.cfg.history, privileged=student.cfg.privileged)
+training = json.loads((Path(args.run) / "run.json").read_text())["training"]
+train_idx, val_idx = data.episode_split(training["val_fraction"], training["seed"])  # the split the run trained on
+pool = {"all": torch.arange(len(data)), "train": train_idx, "val": val_idx}[args.split].numpy()
 rng = np.random.default_rng(0)
-idx = torch.from_numpy(np.sort(rng.choice(len(data), size=min(args.frames, len(data)), replace=False)))
+idx = torch.from_numpy(np.sort(rng.choice(pool, size=min(args.frames, len(pool)), replace=False)))
 grid = torch.linspace(0.3, 1.3, 101)
 true_f, implied, recovered, gap = [], [], [], []
 with torch.no_grad():
