@@ -7,7 +7,10 @@ after the first (which warms up). Prints a table, then one line per variant:
 
     <encoder> samples/s: <value>
 
-Usage: python benchmarks/distill_train.py [--epochs 4] [--episodes 8] [--threads 2]
+With --profile it then profiles --epochs epochs of the rings student with torch.profiler and prints
+the operators by self CPU time, the data gather (``DistillData.batch``) labelled as one row.
+
+Usage: python benchmarks/distill_train.py [--epochs 4] [--episodes 8] [--threads 2] [--profile]
 """
 
 from __future__ import annotations
@@ -30,6 +33,7 @@ def main() -> None:
     parser.add_argument("--epochs", type=int, default=4)
     parser.add_argument("--episodes", type=int, default=8)
     parser.add_argument("--threads", type=int, default=TrainConfig.threads, help="torch threads (tawbc-distill --threads)")
+    parser.add_argument("--profile", action="store_true", help="then profile the rings student's training")
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         root = Path(tmp) / "loco"
@@ -53,6 +57,30 @@ def main() -> None:
         print(f"{encoder:8s} {v:10.0f} samples/s")
     for encoder, v in results.items():
         print(f"{encoder} samples/s: {v:.0f}")
+    if args.profile:
+        profile_training(data, cfg, args.epochs)
+
+
+def profile_training(data: DistillData, cfg: TrainConfig, epochs: int) -> None:
+    from torch.profiler import ProfilerActivity, profile, record_function
+
+    idx = torch.arange(len(data))
+    student = Student(StudentConfig(terrain="rings"))
+    student.set_normalization(data.normalization(idx))
+    gather = data.batch
+
+    def labelled(rows):
+        with record_function("DistillData.batch"):
+            return gather(rows)
+
+    data.batch = labelled
+    with profile(activities=[ProfilerActivity.CPU]) as prof:
+        fit(student, data, idx, idx[:1], cfg, epochs=epochs, lr=cfg.lr)
+    events = prof.key_averages()
+    print(events.table(sort_by="self_cpu_time_total", row_limit=14))
+    total = sum(e.self_cpu_time_total for e in events)
+    gather = next(e for e in events if e.key == "DistillData.batch").cpu_time_total
+    print(f"data gather (DistillData.batch): {gather / total:.1%} of the profiled CPU time")
 
 
 if __name__ == "__main__":
