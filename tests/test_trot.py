@@ -217,6 +217,32 @@ def test_the_stance_push_shrinks_with_the_foot_friction(params, expected):
     np.testing.assert_allclose(feet[1][:, 0] - feet[0][:, 0], expected, atol=0.004)
 
 
+def test_the_slip_learnt_friction_ignores_the_true_one_and_drops_when_a_held_foot_slides():
+    """With ``slip_speed`` > 0 the push reads a friction learnt from observed slips, which the
+    student can see too, instead of the privileged one: a fresh trot pushes the same at
+    mu = 0.4 and 1.2 (``slip_start``), and once a held stance foot slides faster than
+    ``slip_speed`` the push shrinks by ``slip_cut`` at once: the other feet sit
+    push_per_friction x slip_start x (1 - slip_cut) less far back in the base frame."""
+    params = TrotParams(slip_speed=0.15)
+    env = B2Z1Env(EnvConfig(terrain="flat", level=0, domain_randomization=False))
+    obs, info = env.reset(seed=0)
+    assert info["contact"].all()
+    q = obs["proprio"][PROPRIO_SLICES["q"]][:12].astype(np.float64)
+    backward = -3.0 * np.array([np.cos(env.yaw), np.sin(env.yaw), 0.0])  # m/s: the push is forward and saturated
+    feet = {}
+    for friction, slide in ((1.2, 0.0), (0.4, 0.0), (1.2, 0.01)):
+        priv = {**info, "friction": friction, "base_lin_vel": backward}
+        trot = Trot(env.course, params)
+        trot.targets(priv, np.zeros(2), None, BodyPosture(), q)
+        moved = info["foot_pos"].copy()
+        moved[0, 0] += slide  # FL slides 1 cm in one control step: 0.5 m/s
+        target = trot.targets({**priv, "foot_pos": moved}, np.zeros(2), None, BodyPosture(), q)
+        feet[friction, slide] = foot_positions(target.reshape(4, 3))
+    np.testing.assert_allclose(feet[0.4, 0.0], feet[1.2, 0.0], atol=1e-9)
+    expected = params.push_per_friction * params.slip_start * (1 - params.slip_cut)
+    np.testing.assert_allclose(feet[1.2, 0.01][1:, 0] - feet[1.2, 0.0][1:, 0], expected, atol=0.002)
+
+
 @pytest.mark.parametrize(("params", "new_foot_drop"), [(TrotParams(), 0.05), (TrotParams(stance_ramp=0.0), 0.0)])
 def test_a_stance_foot_takes_up_the_height_correction_as_its_stance_goes_on(params, new_foot_drop):
     """With the base 5 cm above its desired height, a foot late in its stance is aimed at

@@ -29,7 +29,9 @@ that it can label states another policy visited:
   ``push_per_friction`` x the foot friction, since the stance legs' horizontal force grows
   with it and a full push slid the feet on slippery ground; where the commanded motion climbs
   the ground under the body, at ``climb_push_per_friction``, since less push there cost
-  velocity tracking): leg IK of those points moves the body; a stance
+  velocity tracking; with ``slip_speed`` > 0 the friction the push reads is learnt from
+  observed slips instead, which a student's history can show where the true one it cannot):
+  leg IK of those points moves the body; a stance
   foot takes up the roll, pitch and height part of that frame gradually over its stance
   (``TrotParams.stance_ramp``: a foot just down, with little load yet, slipped or tipped
   the body when asked for the whole correction at once); each stance foot's weight share
@@ -53,6 +55,7 @@ import numba
 import numpy as np
 
 from tawbc_data.sim import robot as R
+from tawbc_data.sim.env import FRICTION_RANGE
 from tawbc_data.sim.gait import DUTY_FACTOR, FOOT_PHASE_OFFSETS, GAIT_PERIOD, NOMINAL_FEET
 from tawbc_data.sim.leg_kinematics import ik_kernel, jacobian_kernel
 from tawbc_data.sim.mjcf import CONTROL_DT
@@ -107,6 +110,13 @@ class TrotParams:
     climb_push_per_friction: float = 0.07  # push_per_friction where the command climbs over climb_grade (terrain known; 0: off)
     climb_grade: float = 0.1  # rise per m along the commanded motion, of the plane under the body
     map_ground: float = 0.5  # share of the ground plane's height and pitch from the terrain under the body (0: feet only)
+    # the push's friction learnt from observed slips instead of read from the privileged state (0: off, the true one):
+    # it starts at slip_start, each frame a held stance foot slides faster than slip_speed multiplies it by slip_cut
+    # (down to the env's lowest friction), and it returns toward slip_start at slip_recover per s
+    slip_speed: float = 0.0  # m/s
+    slip_cut: float = 0.85
+    slip_recover: float = 0.5  # friction units per s
+    slip_start: float = 1.2
 
 
 @dataclass
@@ -142,6 +152,8 @@ class Trot:
         self._foothold = np.zeros((4, 2))  # each swing's planned foothold
         self._landed = np.ones(4, dtype=np.bool_)  # down since its stance began
         self._behind = np.zeros(1)  # low-passed ground slope rising toward the rear
+        self._slip_mu = np.array([self.params.slip_start])  # the push's friction learnt from slips (slip_speed > 0)
+        self._held = np.zeros(4, dtype=np.bool_)  # stance feet on the ground at the last step
         self._posture: np.ndarray | None = None  # the posture followed: the asked one, rate-limited
 
     def _follow(self, posture: BodyPosture) -> np.ndarray:
@@ -186,6 +198,8 @@ class Trot:
             self._foothold,
             self._landed,
             self._behind,
+            self._slip_mu,
+            self._held,
         )
 
 
@@ -201,6 +215,8 @@ _BEHIND_H, _BEHIND_P, _BEHIND_TAU = _P["behind_height"], _P["behind_pitch"], _P[
 _LAT_DAMP, _SHIN, _CLIMB_P = _P["lat_damping"], _P["shin_slope"], _P["climb_pitch"]
 _TURN_CAP, _STEP_RES, _MAP_GROUND = _P["step_turn_cap"], _P["step_residual"], _P["map_ground"]
 _CLIMB_PUSH_MU, _CLIMB_GRADE = _P["climb_push_per_friction"], _P["climb_grade"]
+_SLIP_SPEED, _SLIP_CUT, _SLIP_RECOVER, _SLIP_START = _P["slip_speed"], _P["slip_cut"], _P["slip_recover"], _P["slip_start"]
+_MU_LOW = FRICTION_RANGE[0]
 _ORDERED_SHIFTS = np.ascontiguousarray(EDGE_SHIFTS[EDGE_ORDER])
 _TOTAL_MASS = R.total_mass()
 
@@ -253,7 +269,7 @@ def step_residual(base_pos, yaw, course_args):
 @numba.njit(cache=True)
 def _trot_step(base_pos, base_quat, vel_w, ang_vel_b, feet_w, contact, payload, friction, command, gait_on, phase, posture,
                q_leg, p, perceptive, course_args, ref, liftoff, touchdown, was_stance, started, foothold, landed,
-               behind_f):  # fmt: skip
+               behind_f, slip_mu, held):  # fmt: skip
     base_rot = mat_from_quat(base_quat)
     yaw = np.arctan2(base_rot[1, 0], base_rot[0, 0])
     standing = not gait_on
@@ -279,6 +295,19 @@ def _trot_step(base_pos, base_quat, vel_w, ang_vel_b, feet_w, contact, payload, 
         if not stance[k] and was_stance[k] and late:
             stance[k] = True
 
+    # memory: the push's friction from observed slips: a held stance foot is where the last step saw it
+    if p[_SLIP_SPEED] > 0:
+        slipped = False
+        for k in range(4):
+            if held[k] and stance[k] and contact[k]:
+                dx, dy = feet_w[k, 0] - touchdown[k, 0], feet_w[k, 1] - touchdown[k, 1]
+                slipped = slipped or np.hypot(dx, dy) > p[_SLIP_SPEED] * CONTROL_DT
+        if slipped:
+            slip_mu[0] = max(slip_mu[0] * p[_SLIP_CUT], _MU_LOW)
+        else:
+            slip_mu[0] = min(slip_mu[0] + p[_SLIP_RECOVER] * CONTROL_DT, p[_SLIP_START])
+        friction = slip_mu[0]
+
     # memory: liftoff and touchdown points from the observed feet
     if not started[0]:
         for k in range(4):
@@ -295,6 +324,7 @@ def _trot_step(base_pos, base_quat, vel_w, ang_vel_b, feet_w, contact, payload, 
             landed[k] = True
             touchdown[k] = feet_w[k]
             touchdown[k, 2] -= R_FOOT
+        held[k] = stance[k] and contact[k]
         was_stance[k] = stance[k]
 
     # pose reference: integrated from the commands, kept near the actual base
