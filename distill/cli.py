@@ -16,7 +16,7 @@ from pathlib import Path
 
 from distill.networks import PRIVILEGED, TERRAIN_ENCODERS, Student, StudentConfig
 from distill.train import ACTOR_LATENTS, Run, TrainConfig, evaluate_student, fit, init_student, log
-from tawbc_data.collect import parse_levels, parse_terrain
+from tawbc_data.collect import LOCO_TROT_HELP, parse_levels, parse_terrain
 from tawbc_data.dataset import DatasetError
 from tawbc_data.dataset.meta import atomic_write_json
 from tawbc_data.sim.commands import GOAL_MODES, STANDING_SHARE
@@ -105,6 +105,13 @@ def build_parser() -> argparse.ArgumentParser:
         choices=GOAL_MODES,
         help="EE goal sampler of the DAgger rounds: fcp (ours) or base (ablation d, as its data)",
     )
+    p.add_argument(
+        "--loco-trot",
+        default="",
+        metavar="JSON",
+        help=f"{LOCO_TROT_HELP}, in the DAgger rounds (the offline datasets keep the settings they were collected with, "
+        "in meta/tawbc.json)",
+    )
     p.add_argument("--workers", type=int, default=1, help="local processes for DAgger rollouts")
     p.add_argument("--ray", nargs="?", const="", default=None, metavar="ADDRESS", help="DAgger rollouts on Ray")
     p.add_argument("--eval-episodes", type=int, default=2, help="held-out episodes per terrain type and level, each round")
@@ -149,6 +156,7 @@ def main(argv: list[str] | None = None) -> int:
             keep_best_epoch=args.keep_best_epoch,
             seed=args.seed,
             threads=args.threads,
+            loco_trot=args.loco_trot,
         )
         lo, hi = parse_levels(args.eval_levels, "--eval-levels")
         eval_levels = list(range(lo, hi + 1))
@@ -289,6 +297,7 @@ def _collect_round(args, run: Run, r: int, beta: float, dagger: Path) -> None:
         gate=run.train_cfg.gate,
         walking_gate=run.train_cfg.walking_gate,
         beta_expert=run.train_cfg.labels,  # ablation e: the one teacher also acts on the mixed steps
+        loco_trot=run.train_cfg.loco_trot,
     )
     log(f"round {r}: {todo} DAgger episodes, beta {beta:.3f}")
     collect(

@@ -30,6 +30,7 @@ from distill.loss import LABEL_MODES, distill_loss, gated_target, gaussian_kl, r
 from distill.networks import Student, StudentConfig
 from distill.policy import MODEL_FILE, RUN_FILE, StudentPolicy, save_student
 from tawbc_data.dataset.meta import atomic_write_json
+from tawbc_data.experts.trot import TrotParams
 from tawbc_data.sim.env import check_gate
 
 # What the actor sees in training. "privileged": z^p, as ROA trains its actor (Deep WBC); the
@@ -57,8 +58,10 @@ class TrainConfig:
     keep_best_epoch: bool = False  # end each fit on the epoch of lowest validation KL (deployed), not the last
     seed: int = 0
     threads: int = 2
+    loco_trot: str = ""  # pi_l's trot settings in the DAgger rounds (TrotParams.from_json; "": its own)
 
     def __post_init__(self):
+        TrotParams.from_json(self.loco_trot)
         if self.actor_latent not in ACTOR_LATENTS:
             raise ValueError(f"actor_latent {self.actor_latent!r} is unknown; allowed: {', '.join(ACTOR_LATENTS)}")
         if self.labels not in LABEL_MODES:

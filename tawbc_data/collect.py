@@ -34,6 +34,7 @@ from tawbc_data.dataset.episode import EpisodeBuffer
 from tawbc_data.dataset.meta import PER_EPISODE_ENV_KEYS, DatasetError
 from tawbc_data.experts import POLICY_NAMES, is_policy_spec, load_policy, make_policy, policy_exteroception
 from tawbc_data.experts.protocol import batch_obs
+from tawbc_data.experts.trot import TrotParams
 from tawbc_data.sim.commands import GOAL_MODES, STANDING_SHARE
 from tawbc_data.sim.env import (
     GATE_RULES,
@@ -58,6 +59,11 @@ STUDENT_GOAL_SAMPLING = "fcp"  # the student is trained and evaluated with FCP g
 DEFAULT_TERRAIN = {"wbc": "flat", "blind-wbc": "flat", "loco": "mix", "blind-loco": "mix"}
 DEFAULT_NOISE_RAD, DEFAULT_NOISE_TAU = 0.02, 0.5
 ROBOT_TYPE = "unitree_b2_z1"
+
+LOCO_TROT_HELP = (
+    "pi_l's trot settings as a JSON object of experts.trot.TrotParams fields, e.g. '{\"slip_speed\": 0.1}' (the push "
+    "from observed slips); pi_l labels, drives and acts on the mixed steps with them (default: its own)"
+)
 
 
 def parse_terrain(terrain: str) -> tuple[str, ...]:
@@ -91,6 +97,7 @@ class CollectConfig:
     gate: str = "paper"  # the rule that picks the gated expert (sim.env.GATE_RULES)
     walking_gate: float = 0.0  # I(s) of walking on quasi-level ground under the "standing" rule (sim.env.gate_rule)
     beta_expert: str = "gated"  # who acts on the mixed steps: the gated expert, or one expert (sim.env.TEACHERS)
+    loco_trot: str = ""  # pi_l's trot settings as labeller, driver and beta expert (TrotParams.from_json; "": defaults)
 
     def __post_init__(self):
         if not is_policy_spec(self.driver):
@@ -103,6 +110,7 @@ class CollectConfig:
         if self.beta_expert not in TEACHERS:
             raise ValueError(f"beta expert {self.beta_expert!r} is unknown; allowed: {', '.join(TEACHERS)}")
         parse_terrain(self.terrain)
+        TrotParams.from_json(self.loco_trot)
         lo, hi = self.levels
         if not 0 <= lo <= hi < NUM_LEVELS:
             raise ValueError(f"levels {lo}-{hi} are out of range; allowed: A-B with 0 <= A <= B <= {NUM_LEVELS - 1}")
@@ -139,6 +147,10 @@ class CollectConfig:
     def terrain_types(self) -> tuple[str, ...]:
         """The types episodes are drawn from (uniformly)."""
         return parse_terrain(self.terrain)
+
+    def expert_trot(self, name: str) -> TrotParams | None:
+        """The trot settings of expert ``name`` in this run: ``loco_trot`` for pi_l, None (its own) for the others."""
+        return TrotParams.from_json(self.loco_trot) if name == "loco" and self.loco_trot else None
 
     @property
     def driver_name(self) -> str:
@@ -245,7 +257,7 @@ def episode_meta(env: B2Z1Env, seed: int, driver: str, fell: bool) -> dict:
 def run_episode(config: CollectConfig, spec: EpisodeSpec) -> EpisodeResult:
     """Simulate one episode; the driver acts, both experts label every frame."""
     env = B2Z1Env(config.env_config(spec.terrain, spec.level))
-    experts = {name: make_policy(name, env.course) for name in LABELLERS}
+    experts = {name: make_policy(name, env.course, trot=config.expert_trot(name)) for name in LABELLERS}
     driver = experts.get(config.driver) or load_policy(config.driver, env.course)
     mix_rng = np.random.default_rng([spec.seed, 11])
     noise = ActionNoise(config.action_noise / env.config.action_scale, config.noise_tau, np.random.default_rng([spec.seed, 7]))
@@ -461,6 +473,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="who acts on the --beta steps: the gated expert (default), or wbc / loco on every state (as in a DAgger "
         "round of the no-distillation ablation e)",
     )
+    p.add_argument("--loco-trot", default="", metavar="JSON", help=LOCO_TROT_HELP)
     p.add_argument("--workers", type=int, default=1, help="local processes simulating episodes (default 1)")
     p.add_argument(
         "--ray", nargs="?", const="", default=None, metavar="ADDRESS", help="run on Ray: a local cluster on loopback, or ADDRESS"
@@ -503,6 +516,7 @@ def config_from_args(args: argparse.Namespace) -> CollectConfig:
         gate=args.gate,
         walking_gate=args.walking_gate,
         beta_expert=args.beta_expert,
+        loco_trot=args.loco_trot,
     )
 
 

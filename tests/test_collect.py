@@ -50,6 +50,27 @@ def test_with_beta_one_and_one_beta_expert_that_expert_drives_everywhere(tmp_pat
     assert json.loads((tmp_path / "ds" / "meta" / "tawbc.json").read_text())["collect"]["beta_expert"] == "wbc"
 
 
+def test_pi_l_trot_settings_reach_its_labels_in_the_workers_and_are_recorded(tmp_path, capsys):
+    """--loco-trot changes pi_l's labels (here a higher swing), in forked workers too, leaves
+    pi_s's alone, and is recorded in meta/tawbc.json; a bad setting gets one clear error."""
+    base = ["--expert", "wbc", "--terrain", "flat", "--levels", "0", "--seed", "4", "--episode-seconds", "2",
+            "--episodes", "2", "--standing-share", "0"]  # fmt: skip
+    high = '{"swing_clearance": 0.3}'
+    assert main([*base, "--out", str(tmp_path / "a")]) == 0
+    assert main([*base, "--workers", "2", "--loco-trot", high, "--out", str(tmp_path / "b")]) == 0
+    a, b = load(tmp_path / "a"), load(tmp_path / "b")
+    np.testing.assert_array_equal(a[F.LABEL_MEAN["wbc"]], b[F.LABEL_MEAN["wbc"]])  # the same states: pi_s drives
+    assert np.abs(np.asarray(a[F.LABEL_MEAN["loco"]]) - np.asarray(b[F.LABEL_MEAN["loco"]])).max() > 0.05
+    assert json.loads((tmp_path / "b" / "meta" / "tawbc.json").read_text())["collect"]["loco_trot"] == high
+    capsys.readouterr()
+    for bad, message in (('{"swing": 1}', "trot setting 'swing' is unknown"), ("0.3", "are not a JSON object"),
+                         ('{"path_samples": 2.5}', "trot setting 'path_samples' must be a whole number")):  # fmt: skip
+        assert main([*base, "--loco-trot", bad, "--out", str(tmp_path / "c")]) == 2
+        err = capsys.readouterr().err
+        assert message in err and err.count("\n") == 1, err
+    assert not (tmp_path / "c").exists()
+
+
 def test_under_a_walking_gate_pi_s_acts_on_that_share_of_the_mixed_walking_steps(tmp_path):
     """Walking on flat ground with beta 1 and the standing rule: pi_l acts on every step at walking gate 0,
     pi_s on about half of them at 0.5, drawn per step."""

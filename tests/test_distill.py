@@ -411,6 +411,7 @@ BAD_OPTIONS = [
     ("--walking-gate", "0.5", "a walking gate needs a rule that gives walking on quasi-level ground to pi_l"),
     ("--actor-hidden", "64,x", "--actor-hidden '64,x' is invalid"),
     ("--actor-hidden", "64,0", "actor_hidden (64, 0) is invalid"),
+    ("--loco-trot", '{"nope": 1}', "trot setting 'nope' is unknown"),
 ]
 
 
@@ -443,8 +444,14 @@ def test_the_gate_rule_is_kept_by_the_run_reaches_its_dagger_rounds_and_is_check
     assert distill_main([*args[:3], str(soft), *args[4:], *dagger, "--gate", "standing", "--resume"]) == 1
     assert "the run was started with other settings" in capsys.readouterr().err
     one = tmp_path / "one_teacher"  # ablation e: the one teacher also acts on the DAgger round's mixed steps
-    assert distill_main([*args[:3], str(one), *args[4:], *dagger, "--labels", "wbc"]) == 0
-    assert json.loads((one / "dagger" / "meta" / "tawbc.json").read_text())["collect"]["beta_expert"] == "wbc"
+    slips = '{"slip_speed": 0.1}'  # and pi_l's trot settings reach the round's labels
+    assert distill_main([*args[:3], str(one), *args[4:], *dagger, "--labels", "wbc", "--loco-trot", slips]) == 0
+    stored = json.loads((one / "dagger" / "meta" / "tawbc.json").read_text())["collect"]
+    assert stored["beta_expert"] == "wbc" and stored["loco_trot"] == slips
+    assert json.loads((one / "run.json").read_text())["training"]["loco_trot"] == slips
+    capsys.readouterr()
+    assert distill_main([*args[:3], str(one), *args[4:], *dagger, "--labels", "wbc", "--resume"]) == 1
+    assert "the run was started with other settings" in capsys.readouterr().err
 
 
 @pytest.mark.parametrize(("option", "value", "message"), BAD_OPTIONS)

@@ -51,20 +51,3 @@ def test_an_expert_labels_states_another_policy_drives():
     # a fresh memory labels differently at first; within 1.5 s the labels agree to 0.1 action
     # units (0.025 rad), what is left being the pose references' slack
     assert max(gaps[:5]) > 0.3 and max(gaps[75:]) < 0.1, (max(gaps[:5]), max(gaps[75:]))
-
-
-@pytest.mark.parametrize(("name", "reads_friction"), [("loco", False), ("wbc", True), ("blind-loco", True)])
-def test_only_pi_l_labels_without_the_privileged_friction(name, reads_friction):
-    """pi_l's push reads the friction learnt from observed slips (``experts.loco.LOCO_TROT``),
-    which the student's history shows, so its labels of a state are the same whatever friction
-    the privileged state says; pi_s and the blind baseline push by the true friction. The
-    state: a fast backward drift, which saturates the push."""
-    env = B2Z1Env(EnvConfig(terrain="flat", level=0, domain_randomization=False))
-    obs, info = env.reset(seed=0)
-    backward = -3.0 * np.array([np.cos(env.yaw), np.sin(env.yaw), 0.0])
-    labels = []
-    for friction in (0.4, 1.2):
-        policy = make_policy(name, env.course)
-        policy.reset(1)
-        labels.append(policy.act(batch_obs([obs]), [{**info, "friction": friction, "base_lin_vel": backward}])[0])
-    assert (np.abs(labels[0] - labels[1]).max() > 0.01) == reads_friction

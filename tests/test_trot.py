@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import re
 
 import numpy as np
 import pytest
@@ -468,3 +469,22 @@ def test_the_push_is_smaller_except_where_the_command_climbs():
         default = _targets("slope_up", 9, 0.0, spawn=spawn, speed=speed)
         gap = np.abs(default - _targets("slope_up", 9, 0.0, same, spawn, speed)).max()
         assert (gap > 1e-3) == climbs, (yaw, speed, gap)
+
+
+def test_trot_settings_parse_from_json_with_one_clear_error_each():
+    """``TrotParams.from_json`` (tawbc-collect and tawbc-distill --loco-trot): the defaults with
+    the given fields replaced, each value checked against its field's type."""
+    assert TrotParams.from_json("") == TrotParams() == TrotParams.from_json("{}")
+    params = TrotParams.from_json('{"slip_speed": 0.1, "path_samples": 6, "set_down_under_foot": false, "max_push": 1}')
+    assert (params.slip_speed, params.path_samples, params.set_down_under_foot, params.max_push) == (0.1, 6, False, 1.0)
+    assert isinstance(params.path_samples, int) and isinstance(params.max_push, float)
+    for bad, message in (
+        ("[1]", "are not a JSON object"),
+        ("{slip", "are not a JSON object"),
+        ('{"slip": 1}', "trot setting 'slip' is unknown; allowed: swing_clearance,"),
+        ('{"max_push": "0.1"}', "trot setting 'max_push' must be a number"),
+        ('{"max_push": true}', "trot setting 'max_push' must be a number"),
+        ('{"set_down_under_foot": 1}', "must be true or false"),
+    ):
+        with pytest.raises(ValueError, match=re.escape(message)):
+            TrotParams.from_json(bad)

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from tawbc_data.experts.loco import LocoExpert
 from tawbc_data.experts.protocol import DEFAULT_STD_RAD, Policy
+from tawbc_data.experts.trot import TrotParams
 from tawbc_data.experts.wbc import WbcExpert
 from tawbc_data.sim.terrain import Course
 
@@ -21,15 +22,19 @@ POLICY_NAMES: tuple[str, ...] = ("loco", "wbc", "blind-loco", "blind-wbc")
 STUDENT_LATENTS: tuple[str, ...] = ("deployed", "privileged")
 
 
-def make_policy(name: str, course: Course | None = None, std_rad: float = DEFAULT_STD_RAD) -> Policy:
-    """A registered policy by name; perceptive experts read ``course`` as their elevation map."""
+def make_policy(
+    name: str, course: Course | None = None, std_rad: float = DEFAULT_STD_RAD, trot: TrotParams | None = None
+) -> Policy:
+    """A registered policy by name; perceptive experts read ``course`` as their elevation map;
+    ``trot`` replaces the expert's own trot settings (None: its default, ``TrotParams()``)."""
     if name not in POLICY_NAMES:
         raise ValueError(f"policy {name!r} is unknown; allowed: {', '.join(POLICY_NAMES)}")
     blind = name.startswith("blind-")
     if not blind and course is None:
         raise ValueError(f"policy {name!r} needs the terrain course (the expert's elevation map)")
     cls = WbcExpert if name.endswith("wbc") else LocoExpert
-    return cls(None if blind else course, std_rad=std_rad)
+    settings = {} if trot is None else {"params": trot}  # the expert's own default unless given
+    return cls(None if blind else course, std_rad=std_rad, **settings)
 
 
 def is_policy_spec(spec: str) -> bool:

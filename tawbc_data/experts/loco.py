@@ -3,15 +3,13 @@
 The arm is not theirs: the env's DLS IK follows the EE command (for pi_l, the FK of random
 arm configurations: ``goal_sampling="arm_config"``). ``loco`` knows the terrain (the exact
 height query stands in for the elevation map): swing apexes clear it, footholds keep off
-edges, the base pitches with the ground, turns are capped over stepped ground, and its stance
-push reads a friction learnt from observed slips instead of the true one (``LOCO_TROT``).
-``blind-loco`` assumes flat ground at its feet.
+edges, the base pitches with the ground, turns are capped over stepped ground. ``blind-loco``
+assumes flat ground at its feet.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from typing import ClassVar
 
 import numpy as np
 
@@ -28,28 +26,18 @@ _BASE_CMD = PROPRIO_SLICES["base_cmd"]
 _CLOCK = PROPRIO_SLICES["gait_clock"]
 
 
-# pi_l's trot: the push reads the friction learnt from observed slips, which the student's history shows, where the
-# privileged one it does not (its labels depended on it); as good on issue 3's cells (docs/RESULTS.md, fortieth session)
-LOCO_TROT = TrotParams(slip_speed=0.1)
-
-
 class LocoExpert:
-    """Trot-based expert; ``course`` None makes it blind. ``params`` None: the expert's own
-    trot (``perceptive_trot`` with the course, the trot's defaults blind)."""
-
-    perceptive_trot: ClassVar[TrotParams] = LOCO_TROT
+    """Trot-based expert; ``course`` None makes it blind."""
 
     def __init__(
         self,
         course: Course | None,
         std_rad: float = DEFAULT_STD_RAD,
         action_scale: float = EnvConfig().action_scale,
-        params: TrotParams | None = None,
+        params: TrotParams = TrotParams(),
     ):
         if std_rad <= 0:
             raise ValueError(f"std_rad {std_rad} is out of range; allowed: > 0")
-        if params is None:
-            params = self.perceptive_trot if course is not None else TrotParams()
         self.name = "loco" if course is not None else "blind-loco"
         self.course, self.params = course, params
         self.action_scale = action_scale

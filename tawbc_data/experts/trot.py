@@ -49,6 +49,7 @@ that it can label states another policy visited:
 from __future__ import annotations
 
 import dataclasses
+import json
 from dataclasses import dataclass
 
 import numba
@@ -117,6 +118,28 @@ class TrotParams:
     slip_cut: float = 0.85
     slip_recover: float = 0.5  # friction units per s
     slip_start: float = 1.2
+
+    @classmethod
+    def from_json(cls, text: str) -> TrotParams:
+        """The defaults with overrides from a JSON object, e.g. '{"slip_speed": 0.1}' ("": none)."""
+        try:
+            overrides = json.loads(text) if text.strip() else {}
+        except json.JSONDecodeError:
+            overrides = None
+        if not isinstance(overrides, dict):
+            raise ValueError(f"trot settings {text!r} are not a JSON object of TrotParams fields")
+        kinds = {f.name: type(f.default) for f in dataclasses.fields(cls)}
+        values = {}
+        for name, value in overrides.items():
+            if name not in kinds:
+                raise ValueError(f"trot setting {name!r} is unknown; allowed: {', '.join(kinds)}")
+            kind = kinds[name]
+            number = isinstance(value, (int, float)) and not isinstance(value, bool)
+            if not (isinstance(value, bool) if kind is bool else number and (kind is float or float(value).is_integer())):
+                wanted = {bool: "true or false", int: "a whole number"}.get(kind, "a number")
+                raise ValueError(f"trot setting {name!r} must be {wanted}, not {value!r}")
+            values[name] = kind(value)
+        return cls(**values)
 
 
 @dataclass

@@ -14,13 +14,12 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from functools import cache
-from typing import ClassVar
 
 import numpy as np
 
 from tawbc_data.experts.loco import LocoExpert
 from tawbc_data.experts.reach_map import ReachMap
-from tawbc_data.experts.trot import BodyPosture, TrotParams
+from tawbc_data.experts.trot import BodyPosture
 from tawbc_data.sim.commands import V_X_RANGE, YAW_RATE_RANGE
 from tawbc_data.sim.rotations import mat_from_quat
 
@@ -33,8 +32,6 @@ def _shared_map() -> ReachMap:
 
 
 class WbcExpert(LocoExpert):
-    perceptive_trot: ClassVar[TrotParams] = TrotParams()  # the push reads the true friction (not re-measured with slips)
-
     def __init__(self, course, *args, walking_share: float = WALKING_SHARE, reach_map: ReachMap | None = None, **kwargs):
         super().__init__(course, *args, **kwargs)
         if not 0.0 <= walking_share <= 1.0:
