@@ -61,7 +61,7 @@ class TrainConfig:
     loco_trot: str = ""  # pi_l's trot settings in the DAgger rounds (TrotParams.from_json; "": its own)
 
     def __post_init__(self):
-        TrotParams.from_json(self.loco_trot)
+        object.__setattr__(self, "loco_trot", TrotParams.settings_json(self.loco_trot))
         if self.actor_latent not in ACTOR_LATENTS:
             raise ValueError(f"actor_latent {self.actor_latent!r} is unknown; allowed: {', '.join(ACTOR_LATENTS)}")
         if self.labels not in LABEL_MODES:

@@ -110,7 +110,7 @@ class CollectConfig:
         if self.beta_expert not in TEACHERS:
             raise ValueError(f"beta expert {self.beta_expert!r} is unknown; allowed: {', '.join(TEACHERS)}")
         parse_terrain(self.terrain)
-        TrotParams.from_json(self.loco_trot)
+        object.__setattr__(self, "loco_trot", TrotParams.settings_json(self.loco_trot))
         lo, hi = self.levels
         if not 0 <= lo <= hi < NUM_LEVELS:
             raise ValueError(f"levels {lo}-{hi} are out of range; allowed: A-B with 0 <= A <= B <= {NUM_LEVELS - 1}")

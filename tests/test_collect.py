@@ -55,13 +55,15 @@ def test_pi_l_trot_settings_reach_its_labels_in_the_workers_and_are_recorded(tmp
     pi_s's alone, and is recorded in meta/tawbc.json; a bad setting gets one clear error."""
     base = ["--expert", "wbc", "--terrain", "flat", "--levels", "0", "--seed", "4", "--episode-seconds", "2",
             "--episodes", "2", "--standing-share", "0"]  # fmt: skip
-    high = '{"swing_clearance": 0.3}'
+    high = '{"swing_clearance": 0.3}'  # as it is stored; given as the user may write it
     assert main([*base, "--out", str(tmp_path / "a")]) == 0
-    assert main([*base, "--workers", "2", "--loco-trot", high, "--out", str(tmp_path / "b")]) == 0
+    assert main([*base, "--workers", "2", "--loco-trot", '{"swing_clearance":0.3}', "--out", str(tmp_path / "b")]) == 0
     a, b = load(tmp_path / "a"), load(tmp_path / "b")
     np.testing.assert_array_equal(a[F.LABEL_MEAN["wbc"]], b[F.LABEL_MEAN["wbc"]])  # the same states: pi_s drives
     assert np.abs(np.asarray(a[F.LABEL_MEAN["loco"]]) - np.asarray(b[F.LABEL_MEAN["loco"]])).max() > 0.05
     assert json.loads((tmp_path / "b" / "meta" / "tawbc.json").read_text())["collect"]["loco_trot"] == high
+    assert main([*base, "--workers", "2", "--loco-trot", high, "--episodes", "3", "--resume", "--out", str(tmp_path / "b")]) == 0
+    assert load(tmp_path / "b").episode_length.size == 3  # the same settings, written otherwise, resume
     capsys.readouterr()
     for bad, message in (('{"swing": 1}', "trot setting 'swing' is unknown"), ("0.3", "are not a JSON object"),
                          ('{"path_samples": 2.5}', "trot setting 'path_samples' must be a whole number")):  # fmt: skip

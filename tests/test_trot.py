@@ -473,11 +473,15 @@ def test_the_push_is_smaller_except_where_the_command_climbs():
 
 def test_trot_settings_parse_from_json_with_one_clear_error_each():
     """``TrotParams.from_json`` (tawbc-collect and tawbc-distill --loco-trot): the defaults with
-    the given fields replaced, each value checked against its field's type."""
+    the given fields replaced, each value checked against its field's type; ``settings_json``
+    writes equal settings alike."""
     assert TrotParams.from_json("") == TrotParams() == TrotParams.from_json("{}")
     params = TrotParams.from_json('{"slip_speed": 0.1, "path_samples": 6, "set_down_under_foot": false, "max_push": 1}')
     assert (params.slip_speed, params.path_samples, params.set_down_under_foot, params.max_push) == (0.1, 6, False, 1.0)
     assert isinstance(params.path_samples, int) and isinstance(params.max_push, float)
+    # one written form, so that equal settings compare equal on resume
+    assert TrotParams.settings_json('{"slip_speed":0.1,  "max_push": 1}') == '{"max_push": 1.0, "slip_speed": 0.1}'
+    assert TrotParams.settings_json("{}") == TrotParams.settings_json(" ") == ""
     for bad, message in (
         ("[1]", "are not a JSON object"),
         ("{slip", "are not a JSON object"),

@@ -120,17 +120,18 @@ class TrotParams:
     slip_start: float = 1.2
 
     @classmethod
-    def from_json(cls, text: str) -> TrotParams:
-        """The defaults with overrides from a JSON object, e.g. '{"slip_speed": 0.1}' ("": none)."""
+    def overrides(cls, text: str) -> dict:
+        """The fields a JSON object sets, e.g. '{"slip_speed": 0.1}' ("": none), each value
+        checked against its field's type and given that type."""
         try:
-            overrides = json.loads(text) if text.strip() else {}
+            given = json.loads(text) if text.strip() else {}
         except json.JSONDecodeError:
-            overrides = None
-        if not isinstance(overrides, dict):
+            given = None
+        if not isinstance(given, dict):
             raise ValueError(f"trot settings {text!r} are not a JSON object of TrotParams fields")
         kinds = {f.name: type(f.default) for f in dataclasses.fields(cls)}
         values = {}
-        for name, value in overrides.items():
+        for name, value in given.items():
             if name not in kinds:
                 raise ValueError(f"trot setting {name!r} is unknown; allowed: {', '.join(kinds)}")
             kind = kinds[name]
@@ -139,7 +140,19 @@ class TrotParams:
                 wanted = {bool: "true or false", int: "a whole number"}.get(kind, "a number")
                 raise ValueError(f"trot setting {name!r} must be {wanted}, not {value!r}")
             values[name] = kind(value)
-        return cls(**values)
+        return values
+
+    @classmethod
+    def from_json(cls, text: str) -> TrotParams:
+        """The defaults with the fields ``text`` sets (``overrides``)."""
+        return cls(**cls.overrides(text))
+
+    @classmethod
+    def settings_json(cls, text: str) -> str:
+        """``text`` in one form (sorted keys, each value of its field's type; "" for none), so
+        that equal settings compare equal when a collection or a run resumes."""
+        values = cls.overrides(text)
+        return json.dumps(values, sort_keys=True) if values else ""
 
 
 @dataclass
