@@ -8,12 +8,14 @@
 # for the student and both experts. From the repository root; alone on the 2 cores about 35 + 25 + 25 + 8 minutes.
 # The fresh-seed check of RESULTS ran afterwards: tawbc-eval --policy E/hard/ta-wbc/rounds/round_006 --terrain
 # stairs_down (and steps) --levels 0-9 --episodes 40 --targets-per-episode 4 --seed 1700000.
+# EVAL=0 stops after training.
 # Usage: E=runs/s23 docs/experiments/student_on_shin_trot_2026-12-18.sh
 set -euo pipefail
 B=${B:-.venv/bin}
 E=${E:-runs/student_shin_trot}
 E=$E/student10 WBC=240 LOCO=480 ROUND=36 docs/experiments/student_scale_2026-12-14.sh
 FROM=$E/student10 E=$E/hard docs/experiments/dagger_hard_more_2026-12-17.sh
+[[ ${EVAL:-1} == 0 ]] && exit 0
 # a policy whose mixed-course result is already there is skipped (the experts' runs are deterministic, so a
 # caller may hard-link them from an earlier run)
 mixed() {

@@ -7,7 +7,8 @@
 # (seed 700,000, 2 episodes per type and level, 5 mixed-course episodes).
 # From the repository root; E (default runs/student_scale) is the output folder, and rerunning
 # resumes it (an existing dataset, e.g. one copied from another run, is reused as far as it
-# goes). DISTILL_ARGS adds tawbc-distill options (e.g. "--privileged physics+velocity"). Run it alone:
+# goes). DISTILL_ARGS adds tawbc-distill options (e.g. "--privileged physics+velocity"), COLLECT_ARGS
+tawbc-collect options (e.g. '--loco-trot {"slip_speed":0.1}', written without spaces). Run it alone:
 # two torch trainings sharing the 2 cores each ran some 30 x slower. EVAL=0 stops after training.
 set -euo pipefail
 B=${B:-.venv/bin}
@@ -16,10 +17,11 @@ WBC=${WBC:-72}
 LOCO=${LOCO:-144}
 ROUND=${ROUND:-36}
 DISTILL_ARGS=${DISTILL_ARGS:-}
+COLLECT_ARGS=${COLLECT_ARGS:-}
 $B/tawbc-collect --expert wbc --terrain flat --levels 0-9 --episodes $WBC --episode-seconds 20 --seed 41 --workers 2 \
-  --resume --out $E/rollouts/wbc
+  --resume --out $E/rollouts/wbc $COLLECT_ARGS
 $B/tawbc-collect --expert loco --terrain mix --levels 0-9 --episodes $LOCO --episode-seconds 20 --seed 42 --workers 2 \
-  --resume --out $E/rollouts/loco
+  --resume --out $E/rollouts/loco $COLLECT_ARGS
 $B/tawbc-distill --dataset $E/rollouts/wbc --dataset $E/rollouts/loco --out $E/students/ta-wbc --seed 0 --resume \
   --epochs 30 --round-epochs 10 --dagger-rounds 3 --episodes-per-round $ROUND --episode-seconds 20 --workers 2 \
   --eval-episodes 1 --eval-levels 0-2 --eval-seconds 9 $DISTILL_ARGS

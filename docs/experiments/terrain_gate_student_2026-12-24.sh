@@ -17,24 +17,30 @@
 # and acts on the DAgger rounds' mixed steps (thirty-fourth session,
 # E=runs/s36e REUSE=runs/s31r GATE=paper LABELS=wbc; thirty-fifth, E=runs/s37e ... LABELS=loco). From the
 # repository root; alone on the AMD EPYC's 2 cores about 90 minutes of training and 35 of evaluation.
+# An empty REUSE collects afresh. COLLECT_ARGS adds tawbc-collect options to every collection, e.g. pi_l's trot
+# settings (forty-first session, E=runs/s43 REUSE= GATE=standing COLLECT_ARGS='--loco-trot {"slip_speed":0.1}'
+# EXTRA='--loco-trot {"slip_speed":0.1}': the slip-learnt push in every label, written without spaces).
+# EVAL=0 stops after training.
 # Usage: E=runs/s34 REUSE=runs/s31r docs/experiments/terrain_gate_student_2026-12-24.sh
 set -euo pipefail
 B=${B:-.venv/bin}
 E=${E:-runs/terrain_gate_student}
-REUSE=${REUSE:?set REUSE to a finished run of the twenty-ninth session recipe}
+REUSE=${REUSE?set REUSE to a finished run of the twenty-ninth session recipe, or empty to collect afresh}
 GATE=${GATE:-terrain}
 LABELS=${LABELS:-gated}
 EXTRA=${EXTRA:-}
-mkdir -p "$E/student10/rollouts"
-for d in wbc loco; do
-  [[ -d "$E/student10/rollouts/$d" ]] || cp -al "$REUSE/student10/rollouts/$d" "$E/student10/rollouts/$d"
-done
-[[ -d "$E/loco_stairs" ]] || cp -al "$REUSE/loco_stairs" "$E/loco_stairs"
-# the experts' mixed-course runs are deterministic: take REUSE's instead of running them again (8 minutes)
-mkdir -p "$E/mixed20"
-for d in wbc loco; do
-  [[ -d "$E/mixed20/$d" || ! -d "$REUSE/mixed20/$d" ]] || cp -al "$REUSE/mixed20/$d" "$E/mixed20/$d"
-done
+export COLLECT_ARGS=${COLLECT_ARGS:-}
+mkdir -p "$E/student10/rollouts" "$E/mixed20"
+if [[ -n $REUSE ]]; then
+  for d in wbc loco; do
+    [[ -d "$E/student10/rollouts/$d" ]] || cp -al "$REUSE/student10/rollouts/$d" "$E/student10/rollouts/$d"
+  done
+  [[ -d "$E/loco_stairs" ]] || cp -al "$REUSE/loco_stairs" "$E/loco_stairs"
+  # the experts' mixed-course runs are deterministic: take REUSE's instead of running them again (8 minutes)
+  for d in wbc loco; do
+    [[ -d "$E/mixed20/$d" || ! -d "$REUSE/mixed20/$d" ]] || cp -al "$REUSE/mixed20/$d" "$E/mixed20/$d"
+  done
+fi
 $B/tawbc-collect --expert loco --beta 0 --standing-share 0.5 --terrain stairs_up,stairs_down --levels 2-9 \
-  --episodes 480 --episode-seconds 20 --seed 977 --workers 2 --resume --out "$E/loco_stairs"
+  --episodes 480 --episode-seconds 20 --seed 977 --workers 2 --resume --out "$E/loco_stairs" $COLLECT_ARGS
 DISTILL_ARGS="--dataset $E/loco_stairs --gate $GATE --labels $LABELS $EXTRA" E=$E docs/experiments/student_on_shin_trot_2026-12-18.sh
