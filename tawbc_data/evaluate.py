@@ -33,12 +33,13 @@ import mujoco
 import numpy as np
 
 from tawbc_data import metrics as M
-from tawbc_data.collect import episode_meta, observed_state, parse_levels, task_name
+from tawbc_data.collect import LOCO_TROT_HELP, episode_meta, observed_state, parse_levels, task_name
 from tawbc_data.dataset import features as F
 from tawbc_data.dataset import reach_tests
 from tawbc_data.dataset.episode import WRITER_COLUMNS, EpisodeBuffer
 from tawbc_data.experts import POLICY_NAMES, STUDENT_LATENTS, is_policy_spec, load_policy, policy_exteroception
 from tawbc_data.experts.protocol import batch_obs
+from tawbc_data.experts.trot import TrotParams
 from tawbc_data.sim import robot as R
 from tawbc_data.sim.commands import (
     EE_GOAL_INTERVAL,
@@ -228,6 +229,7 @@ def reach_test(
     suite: str = "simple",
     goal_orientation: str = "outward",
     student_latent: str = "deployed",
+    loco_trot: TrotParams | None = None,
 ) -> list[dict]:
     """Reach tests, standing or walking (``mode``), or the bottle grasps: one row per target
     (``dataset.reach_tests``' schema). ``terrain`` is a type or ``mix`` (the types in turn,
@@ -254,7 +256,7 @@ def reach_test(
             )
             if env is None or env.config != config:
                 env = B2Z1Env(config)
-                policy = load_policy(policy_name, env.course, student_latent)
+                policy = load_policy(policy_name, env.course, student_latent, loco_trot)
                 arm_geoms = _arm_geoms(env.model)
         if i % REACH_BLOCK == 0 or info.get("fall"):
             obs, info = env.reset(seed=seed + 1 + i)
@@ -312,6 +314,7 @@ def mixed_course(
     writer=None,
     goal_orientation: str = "outward",
     student_latent: str = "deployed",
+    loco_trot: TrotParams | None = None,
 ) -> dict:
     """The mixed course: standing on the flat tile of the course row ``level``, the robot
     tracks ``MIXED_REACH_GOALS`` EE goals of the FCP sampler (3 s each); then a scripted
@@ -328,7 +331,7 @@ def mixed_course(
         goal_orientation=goal_orientation,
     )
     env = B2Z1Env(config)
-    policy = load_policy(policy_name, env.course, student_latent)
+    policy = load_policy(policy_name, env.course, student_latent, loco_trot)
     row = sorted((t for t in env.course.tiles if t.level == level), key=lambda t: t.centre[0])
     if row[0].kind != "flat":
         raise ValueError(f"the course row of level {level} does not start with a flat tile")
@@ -401,6 +404,8 @@ def _markdown(results: dict) -> str:
     lines = [f"# {results['policy']}: tawbc-eval", "", f"seed {results['seed']}, {results['episodes']} episodes per cell", ""]
     if results.get("student_latent", "deployed") != "deployed":
         lines += [f"the actor on the {results['student_latent']} latent (a diagnostic, not the deployed student)", ""]
+    if results.get("loco_trot"):
+        lines += [f"pi_l with the trot settings {results['loco_trot']} (not its defaults)", ""]
     lines += ["| terrain | level | E_v (m/s) | E_yaw (rad/s) | E_eep (m) | E_eeo (rad) | success | falls "
               "| success, 95 % interval | r_c (%) | pitch range (rad) |"]  # fmt: skip
     lines += ["| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
@@ -467,6 +472,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="the latent a student's actor gets: deployed (the history's estimate, default) or privileged (ROA's z^p of "
         "the env's true friction, payload and motor strength: a diagnostic of what the estimate costs, not deployable)",
     )
+    parser.add_argument("--loco-trot", default="", metavar="JSON", help=f"{LOCO_TROT_HELP}; with --policy loco only")
     parser.add_argument("--out", required=True, help="output folder for metrics.json and metrics.md")
     parser.add_argument(
         "--log", action="store_true", help="also log every episode as a dataset in <out>/episodes (for tawbc-report)"
@@ -508,6 +514,9 @@ def _check_args(args) -> None:
     if args.student_latent != "deployed" and args.policy in POLICY_NAMES:
         latent = args.student_latent
         raise ValueError(f"--student-latent {latent} is for a tawbc-distill run directory, not the expert {args.policy!r}")
+    args.loco_trot = TrotParams.settings_json(args.loco_trot)
+    if args.loco_trot and args.policy != "loco":
+        raise ValueError(f"--loco-trot sets pi_l's trot: it is for --policy loco, not {args.policy!r}")
     log = Path(args.out) / LOG_DIR
     if args.log and log.exists():
         raise ValueError(f"{log}: an evaluation log is already there; choose another --out or remove it")
@@ -522,7 +531,7 @@ def _log_writer(out: Path, args, extero: str):
     env_config = dataclasses.asdict(config)
     for per_episode in ("terrain", "level", "seed"):
         env_config.pop(per_episode)
-    keys = ("policy", "student_latent", "terrain", "levels", "episodes", "seed", "targets_per_episode", "suite")
+    keys = ("policy", "student_latent", "loco_trot", "terrain", "levels", "episodes", "seed", "targets_per_episode", "suite")
     evaluate = {k: getattr(args, k) for k in keys}
     meta = {"fps": F.FPS, "robot_type": ROBOT_TYPE, "env_config": env_config, "evaluate": evaluate}
     return DatasetWriter(out / LOG_DIR, log_features(extero), meta)
@@ -544,6 +553,9 @@ def main(argv: list[str] | None = None) -> int:
     results: dict = {"policy": args.policy, "seed": args.seed, "episodes": args.episodes, "suite": args.suite}
     if args.student_latent != "deployed":
         results["student_latent"] = args.student_latent
+    if args.loco_trot:
+        results["loco_trot"] = args.loco_trot
+    loco_trot = TrotParams.from_json(args.loco_trot) if args.loco_trot else None
     results.update(cells={}, l_ter={})
     start = time.perf_counter()
     n_cells, done, episodes_done = len(terrains) * len(levels), 0, 0
@@ -561,7 +573,7 @@ def main(argv: list[str] | None = None) -> int:
                 config = EnvConfig(terrain=terrain, level=level, episode_length_s=seconds, exteroception=extero,
                                    goal_orientation=args.goal_orientation)  # fmt: skip
                 env = B2Z1Env(config)
-                policy = load_policy(args.policy, env.course, args.student_latent)
+                policy = load_policy(args.policy, env.course, args.student_latent, loco_trot)
                 logs = []
                 for i in range(args.episodes):
                     seed = args.seed + 1000 * level + i
@@ -580,14 +592,15 @@ def main(argv: list[str] | None = None) -> int:
         if args.mixed_course:
             results["mixed_course"] = mixed_course(
                 args.policy, args.mixed_course, args.seed + 3, args.mixed_level, writer, args.goal_orientation,
-                student_latent=args.student_latent,
+                student_latent=args.student_latent, loco_trot=loco_trot,
             )  # fmt: skip
     finally:
         if writer is not None:
             writer.close()
     rows = []
     where = {"terrain": args.workspace_terrain, "level": args.workspace_level, "suite": args.suite,
-             "goal_orientation": args.goal_orientation, "student_latent": args.student_latent}  # fmt: skip
+             "goal_orientation": args.goal_orientation, "student_latent": args.student_latent,
+             "loco_trot": loco_trot}  # fmt: skip
     if args.workspace:
         for key, mode, seed in (("V_w_s", "standing", args.seed), ("V_w_w", "walking", args.seed + 1)):
             rows += (new := reach_test(args.policy, args.targets, seed, mode, **where))

@@ -62,12 +62,39 @@ def test_eval_writes_the_papers_metrics(tmp_path):
         (["--policy", "loco", "--episodes", "-1"], "--episodes -1 is out of range"),
         (["--policy", "loco", "--mixed-level", "10"], "--mixed-level 10 is out of range"),
         (["--policy", "wbc", "--student-latent", "privileged"], "--student-latent privileged is for a tawbc-distill run"),
+        (["--policy", "wbc", "--loco-trot", '{"slip_speed":0.1}'], "--loco-trot sets pi_l's trot: it is for --policy loco"),
+        (["--policy", "loco", "--loco-trot", '{"nope":1}'], "trot setting 'nope' is unknown"),
+        (["--policy", "loco", "--loco-trot", '{"slip_speed":true}'], "trot setting 'slip_speed' must be a number"),
     ],
 )
 def test_bad_input_is_one_line_and_exit_code_2(args, message, tmp_path, capsys):
     assert main([*args, "--out", str(tmp_path)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and message in err[0]
+
+
+def test_loco_trot_reaches_every_pi_l_tawbc_eval_runs(tmp_path):
+    """--loco-trot (here a higher swing) changes pi_l's episodes and its walking reach tests, and
+    is recorded in metrics.json, metrics.md and the log; the same settings written another way
+    give the same figures."""
+    args = ["--policy", "loco", "--terrain", "flat", "--levels", "0", "--episodes", "1", "--targets-per-episode", "1"]
+    high = '{"swing_clearance": 0.3}'
+    assert main([*args, "--out", str(tmp_path / "own")]) == 0
+    assert main([*args, "--loco-trot", high, "--log", "--out", str(tmp_path / "high")]) == 0
+    assert main([*args, "--loco-trot", '{ "swing_clearance":0.30 }', "--out", str(tmp_path / "same")]) == 0
+    own, hi, same = (json.loads((tmp_path / d / "metrics.json").read_text()) for d in ("own", "high", "same"))
+    assert "loco_trot" not in own and hi["loco_trot"] == same["loco_trot"] == high
+    assert hi["cells"]["flat"]["0"]["E_v"] != own["cells"]["flat"]["0"]["E_v"]
+    assert hi["cells"] == same["cells"]
+    assert "swing_clearance" in (tmp_path / "high" / "metrics.md").read_text()
+    log_meta = json.loads((tmp_path / "high" / "episodes" / "meta" / "tawbc.json").read_text())
+    assert log_meta["evaluate"]["loco_trot"] == high
+
+    from tawbc_data.evaluate import reach_test
+    from tawbc_data.experts.trot import TrotParams
+
+    walk = [reach_test("loco", 1, 7, "walking", loco_trot=t) for t in (None, TrotParams(swing_clearance=0.3))]
+    assert walk[0][0]["pos_error"] != walk[1][0]["pos_error"]
 
 
 @pytest.mark.slow

@@ -5,8 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from tawbc_data.experts import POLICY_NAMES, Policy, make_policy
+from tawbc_data.experts import POLICY_NAMES, Policy, load_policy, make_policy
 from tawbc_data.experts.protocol import batch_obs
+from tawbc_data.experts.trot import TrotParams
 from tawbc_data.sim.env import B2Z1Env, EnvConfig
 
 
@@ -27,6 +28,12 @@ def test_registry_builds_every_policy_behind_the_protocol():
         make_policy("loco")
     with pytest.raises(ValueError, match="reset for 2 envs"):
         policy.act(batch_obs([obs]), [info])
+    # pi_l alone takes other trot settings by name; the others refuse them
+    high = TrotParams(swing_clearance=0.3)
+    assert load_policy("loco", env.course, loco_trot=high).params == high
+    assert load_policy("loco", env.course).params == TrotParams()
+    with pytest.raises(ValueError, match="trot settings for pi_l are for the policy 'loco', not 'wbc'"):
+        load_policy("wbc", env.course, loco_trot=high)
 
 
 def test_an_expert_labels_states_another_policy_drives():

@@ -1,8 +1,8 @@
 """tawbc-collect (or tawbc-distill, tawbc-eval) with pi_l's (and pi_s's) trot parameters overridden, for screening
 teacher variants (docs/RESULTS.md, twenty-ninth and fortieth sessions): the overrides replace TrotParams' defaults of
 every expert built in this process and its forked workers. Spawned workers do not see them: run tawbc-distill's
-DAgger rollouts with --workers 1 (in this process). For pi_l alone, tawbc-collect and tawbc-distill --loco-trot JSON
-carry the settings into every worker and record them.
+DAgger rollouts with --workers 1 (in this process). For pi_l alone, tawbc-collect, tawbc-distill and tawbc-eval
+--loco-trot JSON carry the settings into every worker and record them.
 
 Usage: .venv/bin/python docs/experiments/trot_variant_collect_2026-12-24.py 'FIELD=VALUE[,FIELD=VALUE]' [distill|eval] ARGS...
 e.g.  ... 'shin_slope=0,edge_margin=0.04' --expert loco --terrain stairs_up,stairs_down --levels 2-9 \

@@ -57,13 +57,18 @@ def policy_exteroception(spec: str) -> str:
     return load_config(spec).exteroception
 
 
-def load_policy(spec: str, course: Course | None = None, student_latent: str = "deployed") -> Policy:
+def load_policy(
+    spec: str, course: Course | None = None, student_latent: str = "deployed", loco_trot: TrotParams | None = None
+) -> Policy:
     """A registered policy by name, or the student of a run directory; ``student_latent``
-    (``STUDENT_LATENTS``) is the latent its actor gets."""
+    (``STUDENT_LATENTS``) is the latent its actor gets; ``loco_trot`` replaces pi_l's own trot
+    settings (``loco`` only)."""
+    if loco_trot is not None and spec != "loco":
+        raise ValueError(f"trot settings for pi_l are for the policy 'loco', not {spec!r}")
     if spec in POLICY_NAMES:
         if student_latent != "deployed":
             raise ValueError(f"student latent {student_latent!r} is for a tawbc-distill run directory, not the expert {spec!r}")
-        return make_policy(spec, course)
+        return make_policy(spec, course, trot=loco_trot)
     from distill.policy import StudentPolicy, is_run_dir
 
     if not is_run_dir(spec):
