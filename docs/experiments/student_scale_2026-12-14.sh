@@ -8,7 +8,7 @@
 # From the repository root; E (default runs/student_scale) is the output folder, and rerunning
 # resumes it (an existing dataset, e.g. one copied from another run, is reused as far as it
 # goes). DISTILL_ARGS adds tawbc-distill options (e.g. "--privileged physics+velocity"), COLLECT_ARGS
-tawbc-collect options (e.g. '--loco-trot {"slip_speed":0.1}', written without spaces). Run it alone:
+# tawbc-collect options (e.g. '--loco-trot {"slip_speed":0.1}', written without spaces). Run it alone:
 # two torch trainings sharing the 2 cores each ran some 30 x slower. EVAL=0 stops after training.
 set -euo pipefail
 B=${B:-.venv/bin}
