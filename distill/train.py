@@ -297,7 +297,8 @@ def evaluate_student(run_dir: Path, terrains: list[str], levels: list[int], epis
                 EnvConfig(terrain=t, level=level, episode_length_s=seconds, exteroception=policy.student.cfg.exteroception)
             )
             logs += [run_episode(env, policy, seed + 1000 * level + i) for i in range(episodes)]
-    return {k: [float(x) for x in v] if isinstance(v, list) else float(v) for k, v in cell_metrics(logs).items()}
+    plain = {k: [float(x) for x in v] if isinstance(v, list) else v for k, v in cell_metrics(logs).items()}
+    return {k: float(v) if isinstance(v, (int, float, np.floating)) else v for k, v in plain.items()}
 
 
 def log(msg: str) -> None:

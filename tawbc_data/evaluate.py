@@ -181,6 +181,8 @@ def cell_metrics(logs: list[EpisodeLog]) -> dict[str, float]:
     falls = sum(bool(lg.fell) for lg in logs)
     return {
         **{k: m[k] for k in ("E_v", "E_yaw", "E_eep", "E_eeo", "success", "r_c", "pitch_range")},
+        # null in metrics.json where a single episode leaves no spread to measure
+        **{f"{k}_se": (m[f"{k}_se"] if np.isfinite(m[f"{k}_se"]) else None) for k in M.FRAME_METRICS},
         "episodes": len(logs),
         "falls": falls,
         "success_ci95": list(M.success_interval(len(logs) - falls, len(logs))),
@@ -400,12 +402,19 @@ def _stopped_by(by_level: dict) -> str:
     return f"level {stop}: " + ", ".join(why)
 
 
+def _with_se(m: dict, key: str) -> str:
+    """A frame-pooled error to three decimals, with its standard error over episodes where known."""
+    se = m.get(f"{key}_se")
+    return f"{m[key]:.3f}" + (f" ± {se:.3f}" if se is not None else "")
+
+
 def _markdown(results: dict) -> str:
     lines = [f"# {results['policy']}: tawbc-eval", "", f"seed {results['seed']}, {results['episodes']} episodes per cell", ""]
     if results.get("student_latent", "deployed") != "deployed":
         lines += [f"the actor on the {results['student_latent']} latent (a diagnostic, not the deployed student)", ""]
     if results.get("loco_trot"):
         lines += [f"pi_l with the trot settings {results['loco_trot']} (not its defaults)", ""]
+    lines += ["E_v and E_eep carry their standard error over the cell's episodes (±).", ""]
     lines += ["| terrain | level | E_v (m/s) | E_yaw (rad/s) | E_eep (m) | E_eeo (rad) | success | falls "
               "| success, 95 % interval | r_c (%) | pitch range (rad) |"]  # fmt: skip
     lines += ["| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
@@ -413,7 +422,7 @@ def _markdown(results: dict) -> str:
         for level, m in by_level.items():
             lo, hi = m["success_ci95"]
             lines.append(
-                f"| {terrain} | {level} | {m['E_v']:.3f} | {m['E_yaw']:.3f} | {m['E_eep']:.3f} | {m['E_eeo']:.3f} "
+                f"| {terrain} | {level} | {_with_se(m, 'E_v')} | {m['E_yaw']:.3f} | {_with_se(m, 'E_eep')} | {m['E_eeo']:.3f} "
                 f"| {m['success']:.2f} | {m['falls']} of {m['episodes']} | {lo:.2f}-{hi:.2f} | {m['r_c']:.2f} "
                 f"| {m['pitch_range']:.3f} |"
             )
@@ -435,7 +444,7 @@ def _markdown(results: dict) -> str:
         for name in ("reach", "traverse"):
             if mc[name]:
                 m = mc[name]
-                lines.append(f"| {name} | {m['E_v']:.3f} | {m['E_yaw']:.3f} | {m['E_eep']:.3f} | {m['E_eeo']:.3f} "
+                lines.append(f"| {name} | {_with_se(m, 'E_v')} | {m['E_yaw']:.3f} | {_with_se(m, 'E_eep')} | {m['E_eeo']:.3f} "
                              f"| {m['r_c']:.2f} | {m['pitch_range']:.3f} |")  # fmt: skip
     if "bottle" in results:
         lines += ["", f"grasps 0.10 m above the ground reached: {results['bottle']['reached']}/{results['bottle']['targets']}"]

@@ -140,16 +140,31 @@ def first_walking_frame(command: np.ndarray) -> int:
 FRAME_METRICS = ("E_v", "E_yaw", "E_eep", "E_eeo")
 
 
+def pooled_standard_error(sums: np.ndarray, frames: np.ndarray) -> float:
+    """Standard error of a frame-pooled mean sum(sums) / sum(frames), with the episode as the
+    unit: frames of one episode are not independent draws. The linearised (cluster-robust)
+    form sqrt(k / (k - 1) * sum_i (s_i - m n_i)^2) / sum_i n_i over k episodes of sums s_i
+    and frame counts n_i; nan with fewer than two episodes."""
+    k = len(sums)
+    if k < 2 or frames.sum() <= 0:
+        return float("nan")
+    mean = sums.sum() / frames.sum()
+    return float(np.sqrt(k / (k - 1) * np.sum((sums - mean * frames) ** 2)) / frames.sum())
+
+
 def pool(records: Iterable[Mapping]) -> dict[str, float]:
     """Metrics over a group of episodes, each an ``episode_sums`` record with its ``frames``
-    (count) and ``fell``: frame-pooled errors, phase-pooled r_c, the mean pitch range, the
+    (count) and ``fell``: frame-pooled errors (and, as ``E_v_se`` etc., their standard errors
+    over episodes: ``pooled_standard_error``), phase-pooled r_c, the mean pitch range, the
     success rate; a metric no record holds is nan."""
     records = list(records)
     out = {"episodes": len(records), "frames": sum(r["frames"] for r in records)}
     out["success"] = success_rate(r["fell"] for r in records)
     for m in FRAME_METRICS:
         have = [r for r in records if f"sum_{m}" in r]
-        out[m] = sum(r[f"sum_{m}"] for r in have) / sum(r["frames"] for r in have) if have else float("nan")
+        sums, frames = np.array([r[f"sum_{m}"] for r in have]), np.array([r["frames"] for r in have], dtype=np.float64)
+        out[m] = float(sums.sum() / frames.sum()) if have else float("nan")
+        out[f"{m}_se"] = pooled_standard_error(sums, frames)
     have = [r for r in records if "contacts_total" in r]
     total = sum(r["contacts_total"] for r in have)
     out["r_c"] = 100.0 * sum(r["contacts_unexpected"] for r in have) / total if total else float("nan")

@@ -21,7 +21,7 @@ def test_eval_writes_the_papers_metrics(tmp_path):
     assert code == 0
     result = json.loads((out / "metrics.json").read_text())
     cell = result["cells"]["flat"]["0"]
-    for key in ("E_v", "E_yaw", "E_eep", "E_eeo", "success", "r_c", "pitch_range"):
+    for key in ("E_v", "E_yaw", "E_eep", "E_eeo", "success", "r_c", "pitch_range", "E_v_se", "E_eep_se"):
         assert key in cell and cell[key] >= 0
     assert cell["episodes"] == 2 and result["l_ter"]["flat"] in (-1, 0, 1)
     assert result["V_w_s"]["targets"] == 8 and result["V_w_s"]["volume"] >= 0
@@ -84,6 +84,7 @@ def test_loco_trot_reaches_every_pi_l_tawbc_eval_runs(tmp_path):
     assert main([*args, "--loco-trot", '{ "swing_clearance":0.30 }', "--out", str(tmp_path / "same")]) == 0
     own, hi, same = (json.loads((tmp_path / d / "metrics.json").read_text()) for d in ("own", "high", "same"))
     assert "loco_trot" not in own and hi["loco_trot"] == same["loco_trot"] == high
+    assert own["cells"]["flat"]["0"]["E_v_se"] is None  # one episode has no spread: null, not a NaN token
     assert hi["cells"]["flat"]["0"]["E_v"] != own["cells"]["flat"]["0"]["E_v"]
     assert hi["cells"] == same["cells"]
     assert "swing_clearance" in (tmp_path / "high" / "metrics.md").read_text()
@@ -135,13 +136,15 @@ def test_markdown_names_the_falls_and_what_stops_l_ter():
                 "episodes": episodes, "falls": falls, "success_ci95": [0.76, 0.99]}  # fmt: skip
 
     results = {"policy": "loco", "seed": 1, "episodes": 20, "cells": {
-        "stairs_up": {"0": cell(1.0, 0, 0.05), "1": {**cell(0.95, 1, 0.06), "fallen": [{"seed": 9, "friction": 0.4512}]},
+        "stairs_up": {"0": {**cell(1.0, 0, 0.05), "E_v_se": 0.0042, "E_eep_se": 0.0011},
+                      "1": {**cell(0.95, 1, 0.06), "fallen": [{"seed": 9, "friction": 0.4512}]},
                       "2": cell(1.0, 0, 0.05)},
         "steps": {"0": cell(1.0, 0, 0.05), "1": cell(1.0, 0, 0.104)},
         "flat": {"0": cell(1.0, 0, 0.05)},
     }, "l_ter": {"stairs_up": 0, "steps": 0, "flat": 0}}  # fmt: skip
     md = _markdown(results)
-    assert "| stairs_up | 1 | 0.060 | 0.050 | 0.030 | 0.100 | 0.95 | 1 of 20 | 0.76-0.99 |" in md
+    assert "| stairs_up | 1 | 0.060 | 0.050 | 0.030 | 0.100 | 0.95 | 1 of 20 | 0.76-0.99 |" in md  # no s.e. recorded
+    assert "| stairs_up | 0 | 0.050 ± 0.004 | 0.050 | 0.030 ± 0.001 | 0.100 | 1.00 | 0 of 20 |" in md
     assert "| stairs_up | 0 | level 1: 1 of 20 fell (friction 0.45) |" in md
     assert "| steps | 0 | level 1: E_v 0.104 |" in md
     assert "| flat | 0 | - |" in md

@@ -53,6 +53,29 @@ def test_pooled_metrics_weight_frames_and_contact_phases_not_episodes():
     assert p["r_c"] == pytest.approx(100 * 1 / 8)  # one slipping phase of the eight (four feet, two episodes)
     assert p["pitch_range"] == pytest.approx((0.1 + 0.3) / 2) and p["success"] == 0.5
     assert np.isnan(M.pool([{"frames": 3, "fell": False, "sum_E_v": 0.3}])["r_c"])  # no contact inputs: not computed
+    # the standard error over episodes: residual sums 2 - 0.5 * 10 = -3 and 18 - 0.5 * 30 = 3,
+    # sqrt(2 / 1 * 18) / 40 = 0.15; both episodes track the EE goal alike, so E_eep's is 0
+    assert p["E_v_se"] == pytest.approx(0.15) and p["E_eep_se"] == pytest.approx(0.0, abs=1e-12)
+    assert np.isnan(M.pool([episode(10, 0.2, 0.1, None)])["E_v_se"])  # one episode: no spread to measure
+
+
+def test_pooled_standard_error_matches_the_spread_of_resampled_cells():
+    """Cells of 40 episodes of unequal length, each episode's errors around its own level:
+    the formula's standard error agrees with the spread of the pooled mean over many cells."""
+    rng = np.random.default_rng(3)
+
+    def cell():
+        frames = rng.integers(100, 1000, 40).astype(float)
+        level = rng.normal(0.08, 0.02, 40)  # episodes differ more than their frames do
+        sums = np.array([rng.normal(lv, 0.05, int(n)).sum() for lv, n in zip(level, frames, strict=True)])
+        return sums, frames
+
+    cells = [cell() for _ in range(400)]
+    means = [s.sum() / n.sum() for s, n in cells]
+    predicted = np.median([M.pooled_standard_error(s, n) for s, n in cells])
+    assert predicted == pytest.approx(np.std(means), rel=0.15)
+    # frames counted as independent would claim far less spread
+    assert 0.05 / np.sqrt(np.mean([n.sum() for _, n in cells])) < 0.3 * predicted
 
 
 def test_hull_volume_of_known_shapes():
