@@ -296,6 +296,9 @@ def reach_test(
 
 MIXED_SPEED = 0.5  # m/s along the course row
 MIXED_REACH_GOALS = 3  # EE goals of the standing reach segment on the flat tile
+# where the reach segment's goals come from: the env's FCP sampler (the protocol so far), or
+# the grasps 0.10 m above the ground of --bottle (the paper's long-horizon task starts so)
+MIXED_REACH_MODES = ("sphere", "bottle")
 STEER_YAW_GAIN, STEER_Y_GAIN, STEER_MAX = 1.5, 0.5, 0.5  # the scripted operator's heading control
 
 
@@ -317,13 +320,17 @@ def mixed_course(
     goal_orientation: str = "outward",
     student_latent: str = "deployed",
     loco_trot: TrotParams | None = None,
+    reach_goals: str = "sphere",
 ) -> dict:
     """The mixed course: standing on the flat tile of the course row ``level``, the robot
-    tracks ``MIXED_REACH_GOALS`` EE goals of the FCP sampler (3 s each); then a scripted
+    tracks ``MIXED_REACH_GOALS`` EE goals (3 s each) of the FCP sampler (``reach_goals``
+    "sphere") or of ``bottle_target``, each reached over ``REACH_MOVE_S`` ("bottle"); then a scripted
     operator walks it along the row (+x) at ``MIXED_SPEED`` across slope up, slope down,
     stairs up, stairs down and steps, steering it back to the row's centre line, while the EE
     goals go on. Success: no fall and the far edge of the last tile reached in time.
     Returns the metrics of the reach segment, of the traverse, and the success."""
+    if reach_goals not in MIXED_REACH_MODES:
+        raise ValueError(f"mixed-course reach goals {reach_goals!r} are unknown; allowed: {', '.join(MIXED_REACH_MODES)}")
     config = EnvConfig(
         terrain="course",
         level=level,
@@ -341,8 +348,14 @@ def mixed_course(
     end_x = row[-1].centre[0] + TILE_SIZE / 2
     reach_steps = round(MIXED_REACH_GOALS * EE_GOAL_INTERVAL / CONTROL_DT)
     max_steps = reach_steps + round(1.5 * (end_x - start_x) / MIXED_SPEED / CONTROL_DT)
+    goal_steps = round(EE_GOAL_INTERVAL / CONTROL_DT)
+    goal_rng = {}
 
     def operator(t: int, info: dict) -> None:
+        if reach_goals == "bottle" and t < reach_steps and t % goal_steps == 0:
+            # held a little past the next goal's step, so that the env's own draw never comes between
+            hold = EE_GOAL_INTERVAL - REACH_MOVE_S + REACH_MARGIN_S
+            env.set_ee_goal(*bottle_target(env, goal_rng["rng"]), REACH_MOVE_S, hold)
         if t >= reach_steps:  # forward, heading back to the row's centre line
             yaw_ref = -np.clip(STEER_Y_GAIN * (info["base_pos"][1] - y_row), -0.3, 0.3)
             err = np.angle(np.exp(1j * (yaw_from_quat(info["base_quat"]) - yaw_ref)))
@@ -350,6 +363,7 @@ def mixed_course(
 
     reach_logs, walk_logs, done, progress = [], [], [], []
     for i in range(episodes):
+        goal_rng["rng"] = np.random.default_rng([seed + i, 17])
         log = run_episode(
             env,
             policy,
@@ -374,6 +388,7 @@ def mixed_course(
     return {
         "level": level,
         "episodes": episodes,
+        "reach_goals": reach_goals,
         "success": float(np.mean(done)),
         "progress": float(np.mean(progress)),
         "reach": cell_metrics(reach_logs),
@@ -437,8 +452,9 @@ def _markdown(results: dict) -> str:
         lines += [f"V_w^w = {results['V_w_w']['volume']:.3f} m^3 ({results['V_w_w']['reached']}/{results['V_w_w']['targets']})"]
     if "mixed_course" in results:
         mc = results["mixed_course"]
-        lines += ["", f"Mixed course (level {mc['level']}, {mc['episodes']} episodes): success {mc['success']:.2f}, "
-                  f"{mc['progress']:.0%} of the way on average", ""]  # fmt: skip
+        goals = "bottle grasps" if mc.get("reach_goals") == "bottle" else "FCP-sphere"
+        lines += ["", f"Mixed course (level {mc['level']}, {mc['episodes']} episodes, {goals} reach goals): "
+                  f"success {mc['success']:.2f}, {mc['progress']:.0%} of the way on average", ""]  # fmt: skip
         lines += ["| segment | E_v (m/s) | E_yaw (rad/s) | E_eep (m) | E_eeo (rad) | r_c (%) | pitch range (rad) |"]
         lines += ["| --- | --- | --- | --- | --- | --- | --- |"]
         for name in ("reach", "traverse"):
@@ -468,6 +484,12 @@ def build_parser() -> argparse.ArgumentParser:
         "--mixed-course", type=int, default=0, metavar="N", help="also run N episodes of the mixed course (reach, then terrain)"
     )
     parser.add_argument("--mixed-level", type=int, default=4, help="terrain level of the mixed course (default 4)")
+    parser.add_argument(
+        "--mixed-reach",
+        choices=MIXED_REACH_MODES,
+        default="sphere",
+        help="the mixed course's reach goals: sphere (default, the FCP sampler's) or bottle (grasps 0.10 m above the ground)",
+    )
     parser.add_argument(
         "--goal-orientation",
         choices=GOAL_ORIENTATIONS,
@@ -601,7 +623,7 @@ def main(argv: list[str] | None = None) -> int:
         if args.mixed_course:
             results["mixed_course"] = mixed_course(
                 args.policy, args.mixed_course, args.seed + 3, args.mixed_level, writer, args.goal_orientation,
-                student_latent=args.student_latent, loco_trot=loco_trot,
+                student_latent=args.student_latent, loco_trot=loco_trot, reach_goals=args.mixed_reach,
             )  # fmt: skip
     finally:
         if writer is not None:

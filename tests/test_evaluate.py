@@ -130,6 +130,29 @@ def test_the_mixed_course_reaches_then_crosses_every_terrain_type(tmp_path):
     assert float(cells[10]) == pytest.approx(mc["traverse"]["r_c"], abs=5e-3)
 
 
+@pytest.mark.slow
+def test_the_mixed_course_can_start_with_the_bottle_grasps(tmp_path):
+    """--mixed-reach bottle: each of the reach segment's goals lies 0.10 m above the ground in
+    front of the robot once reached, and the segment's E_eep is against those goals."""
+    out = tmp_path / "bottle"
+    args = ["--policy", "wbc", "--terrain", "flat", "--levels", "0", "--episodes", "1", "--targets-per-episode", "1"]
+    assert main([*args, "--mixed-course", "1", "--mixed-level", "1", "--mixed-reach", "bottle", "--log", "--out", str(out)]) == 0
+    mc = json.loads((out / "metrics.json").read_text())["mixed_course"]
+    assert mc["reach_goals"] == "bottle" and mc["reach"]["E_eep"] > 0
+    assert "bottle grasps reach goals" in (out / "metrics.md").read_text()
+    from tawbc_data.dataset import load
+    from tawbc_data.evaluate import BOTTLE_HEIGHT
+
+    frames = load(out / "episodes")
+    first = int(frames.episode_start[-1])
+    goal, base = frames[F.EE_GOAL_WORLD][first:, :3], frames[F.BASE_POSE][first:, :3]
+    course = B2Z1Env(EnvConfig(terrain="course", level=1)).course
+    for t in (140, 290, 440):  # late in each of the three 3-s goals, after its 1.5 s of approach
+        assert goal[t, 2] == pytest.approx(course.height(goal[t, 0], goal[t, 1]) + BOTTLE_HEIGHT, abs=0.02)
+        assert 0.4 < np.hypot(*(goal[t, :2] - base[t, :2])) < 1.0  # in front, within the grasps' 0.55-0.85 m
+    assert len({round(float(goal[t, 0]), 3) for t in (140, 290, 440)}) == 3  # three different grasps
+
+
 def test_markdown_names_the_falls_and_what_stops_l_ter():
     def cell(success, falls, e_v, episodes=20):
         return {"E_v": e_v, "E_yaw": 0.05, "E_eep": 0.03, "E_eeo": 0.1, "success": success, "r_c": 1.0, "pitch_range": 0.2,
