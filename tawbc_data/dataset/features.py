@@ -123,7 +123,7 @@ def features(extero_mode: str = "rings") -> dict[str, Feature]:
         LABEL_STD["loco"]: Feature(f32, (12,), legs, "pi_l std"),
         BASE_COMMAND: Feature(f32, (2,), ("v_x", "yaw_rate"), "base velocity command"),
         EE_GOAL_WORLD: Feature(f32, (7,), POSE_NAMES, "EE command now, world frame"),
-        EE_GOAL_FRAME: Feature(f32, (7,), POSE_NAMES, "final EE goal in its sampling frame (S for fcp goals)"),
+        EE_GOAL_FRAME: Feature(f32, (7,), POSE_NAMES, "final EE goal in its sampling frame (G for fcp goals, B for arm_config)"),
         EE_POSE: Feature(f32, (7,), POSE_NAMES, "EE pose, world frame"),
         FCP: Feature(f32, (4,), ("n_x", "n_y", "n_z", "d"), "foot contact plane n_f . x = d_f"),
         BASE_POSE: Feature(f32, (7,), POSE_NAMES, "base pose, world frame"),
