@@ -97,6 +97,13 @@ def build_parser() -> argparse.ArgumentParser:
         default=STANDING_SHARE,
         help="share of the DAgger rounds' base commands that stand still (default %(default)s, the training distribution's)",
     )
+    p.add_argument(
+        "--dagger-bottle-share",
+        type=float,
+        default=0.0,
+        help="share of the DAgger rounds' standing EE goals that are the paper's bottle grasps, most beyond the FCP sphere "
+        "(default 0, the paper's sampler alone; tawbc-collect --bottle-share)",
+    )
     p.add_argument("--beta", type=float, default=0.5, help="expert share of the first DAgger round (default 0.5)")
     p.add_argument("--beta-decay", type=float, default=0.5, help="beta of round r = beta * decay^(r-1)")
     p.add_argument(
@@ -167,6 +174,8 @@ def main(argv: list[str] | None = None) -> int:
             raise ValueError("--beta and --beta-decay must lie in [0, 1]")
         if not 0 <= args.dagger_standing_share <= 1:
             raise ValueError(f"--dagger-standing-share {args.dagger_standing_share} is out of range; allowed: [0, 1]")
+        if not 0 <= args.dagger_bottle_share <= 1:
+            raise ValueError(f"--dagger-bottle-share {args.dagger_bottle_share} is out of range; allowed: [0, 1]")
         for flag in ("--dagger-terrain", "--eval-terrain"):
             try:
                 parse_terrain(getattr(args, flag[2:].replace("-", "_")))
@@ -294,6 +303,7 @@ def _collect_round(args, run: Run, r: int, beta: float, dagger: Path) -> None:
         goal_sampling=args.goal_sampling,
         beta=beta,
         standing_share=args.dagger_standing_share,
+        bottle_share=args.dagger_bottle_share,
         gate=run.train_cfg.gate,
         walking_gate=run.train_cfg.walking_gate,
         beta_expert=run.train_cfg.labels,  # ablation e: the one teacher also acts on the mixed steps

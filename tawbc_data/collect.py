@@ -93,6 +93,7 @@ class CollectConfig:
     exteroception: str | None = None  # None: what the driver reads (the foot rings; a grid student the grid)
     goal_sampling: str | None = None  # None: the driver's (GOAL_SAMPLING); "base" for ablation d
     standing_share: float = STANDING_SHARE  # of the base commands: standing (more standing reach data when higher)
+    bottle_share: float = 0.0  # of the EE goals drawn while standing: the paper's bottle grasps (EnvConfig.bottle_share)
     beta: float = 0.0  # DAgger: per step, the beta expert's mean replaces the driver's with this probability
     gate: str = "paper"  # the rule that picks the gated expert (sim.env.GATE_RULES)
     walking_gate: float = 0.0  # I(s) of walking on quasi-level ground under the "standing" rule (sim.env.gate_rule)
@@ -141,6 +142,7 @@ class CollectConfig:
             episode_length_s=self.episode_length_s,
             exteroception=self.exteroception,
             standing_share=self.standing_share,
+            bottle_share=self.bottle_share,
         )
 
     @property
@@ -246,6 +248,7 @@ def episode_meta(env: B2Z1Env, seed: int, driver: str, fell: bool) -> dict:
         "terrain": env.config.terrain,
         "level": env.config.level,
         "standing_share": env.config.standing_share,
+        "bottle_share": env.config.bottle_share,
         "fell": fell,
         "mjcf_sha256": mjcf_hash(env.course),
         "course": course_meta(env.config.course_spec()),
@@ -453,6 +456,13 @@ def build_parser() -> argparse.ArgumentParser:
         "higher collects more standing reach data",
     )
     p.add_argument(
+        "--bottle-share",
+        type=float,
+        default=0.0,
+        help="share of the EE goals drawn while standing that are the paper's bottle grasps, 0.10 m above the ground in "
+        "front, most beyond the FCP sphere (fcp goals only; default 0, the paper's sampler alone)",
+    )
+    p.add_argument(
         "--beta",
         type=float,
         default=0.0,
@@ -512,6 +522,7 @@ def config_from_args(args: argparse.Namespace) -> CollectConfig:
         exteroception=args.exteroception,
         goal_sampling=args.goal_sampling,
         standing_share=args.standing_share,
+        bottle_share=args.bottle_share,
         beta=args.beta,
         gate=args.gate,
         walking_gate=args.walking_gate,

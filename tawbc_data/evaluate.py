@@ -45,6 +45,7 @@ from tawbc_data.sim.commands import (
     EE_GOAL_INTERVAL,
     GOAL_ORIENTATIONS,
     BaseCommand,
+    bottle_goal,
     sample_base_command,
     sampling_frame,
 )
@@ -201,10 +202,6 @@ def _arm_geoms(model: mujoco.MjModel) -> np.ndarray:
     return np.flatnonzero(np.isin(model.geom_bodyid, bodies))
 
 
-BOTTLE_HEIGHT = 0.10  # m: the paper's bottle on the ground
-BOTTLE_AHEAD, BOTTLE_SIDE = (0.55, 0.85), (-0.25, 0.25)  # m from the base, heading frame
-
-
 def sphere_target(env: B2Z1Env, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
     """A target of the training distribution: drawn by the env's FCP-sphere sampler."""
     goal = env.goal_sampler.sample(rng, env.g_pos, env.g_rot, env.base_pos, env.base_rot, env.ee_pos, env.ee_rot)
@@ -213,12 +210,7 @@ def sphere_target(env: B2Z1Env, rng: np.random.Generator) -> tuple[np.ndarray, n
 
 def bottle_target(env: B2Z1Env, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
     """A grasp 0.10 m above the ground in front of the robot, the gripper pointing down."""
-    c, s = np.cos(env.yaw), np.sin(env.yaw)
-    ahead, side = rng.uniform(*BOTTLE_AHEAD), rng.uniform(*BOTTLE_SIDE)
-    x, y = env.base_pos[0] + c * ahead - s * side, env.base_pos[1] + s * ahead + c * side
-    pos = np.array([x, y, env.course.height(x, y) + BOTTLE_HEIGHT])
-    down = np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]])  # EE x axis along -z
-    return pos, np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]) @ down
+    return bottle_goal(rng, env.base_pos, env.yaw, env.course.height)
 
 
 def reach_test(

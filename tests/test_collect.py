@@ -73,6 +73,22 @@ def test_pi_l_trot_settings_reach_its_labels_in_the_workers_and_are_recorded(tmp
     assert not (tmp_path / "c").exists()
 
 
+def test_bottle_share_reaches_the_episodes_and_is_recorded(tmp_path):
+    """--bottle-share: pi_s standing, every goal a bottle grasp 0.10 m above the ground (the
+    final goal in G sits at that height over flat level 0); recorded per episode and in the
+    run's settings. pi_l's goals are arm configurations: the option is refused for it."""
+    out = tmp_path / "ds"
+    assert main(["--expert", "wbc", "--terrain", "flat", "--levels", "0", "--seed", "2", "--episode-seconds", "4",
+                 "--episodes", "1", "--standing-share", "1", "--bottle-share", "1", "--out", str(out)]) == 0  # fmt: skip
+    fr = load(out)
+    assert fr.episode_meta[0]["bottle_share"] == 1.0
+    assert json.loads((out / "meta" / "tawbc.json").read_text())["collect"]["bottle_share"] == 1.0
+    goal_z = np.asarray(fr[F.EE_GOAL_FRAME])[:, 2]  # G's origin is on the ground plane under the base
+    np.testing.assert_allclose(goal_z, 0.10, atol=0.02)
+    with pytest.raises(ValueError, match="bottle_share is for fcp goals"):
+        CollectConfig(driver="loco", bottle_share=0.5)
+
+
 def test_under_a_walking_gate_pi_s_acts_on_that_share_of_the_mixed_walking_steps(tmp_path):
     """Walking on flat ground with beta 1 and the standing rule: pi_l acts on every step at walking gate 0,
     pi_s on about half of them at 0.5, drawn per step."""

@@ -408,6 +408,7 @@ BAD_OPTIONS = [
     ("--dagger-terrain", "0", "--dagger-terrain: terrain '0' is unknown"),
     ("--eval-terrain", "0", "--eval-terrain: terrain '0' is unknown"),
     ("--dagger-standing-share", "1.5", "--dagger-standing-share 1.5 is out of range"),
+    ("--dagger-bottle-share", "-1", "--dagger-bottle-share -1.0 is out of range"),
     ("--walking-gate", "0.5", "a walking gate needs a rule that gives walking on quasi-level ground to pi_l"),
     ("--actor-hidden", "64,x", "--actor-hidden '64,x' is invalid"),
     ("--actor-hidden", "64,0", "actor_hidden (64, 0) is invalid"),

@@ -17,6 +17,7 @@ from tawbc_data.sim.env import FRICTION_RANGE, MOTOR_STRENGTH_RANGE, PAYLOAD_RAN
 from tawbc_data.sim.gait import phase_from_signal
 from tawbc_data.sim.observation import PROPRIO_DIM, PROPRIO_SLICES
 from tawbc_data.sim.rewards import REWARD_WEIGHTS
+from tawbc_data.sim.rotations import mat_from_quat
 from tawbc_data.sim.sensing import RING_OFFSETS, ring_relief
 from tawbc_data.sim.terrain import TERRAIN_TYPES
 
@@ -236,6 +237,8 @@ def test_episode_length_truncates():
         ({"exteroception": "camera"}, "exteroception 'camera' is unknown; allowed: rings, grid"),
         ({"domain_randomization": "yes"}, "domain_randomization 'yes' is invalid"),
         ({"standing_share": 1.5}, "standing_share 1.5 is out of range; allowed: 0.0 to 1.0"),
+        ({"bottle_share": -0.1}, "bottle_share -0.1 is out of range; allowed: 0.0 to 1.0"),
+        ({"bottle_share": 0.5, "goal_sampling": "arm_config"}, "bottle_share is for fcp goals, not goal_sampling 'arm_config'"),
     ],
 )
 def test_bad_options_raise_one_clear_error(options, message):
@@ -254,6 +257,37 @@ def test_standing_share_sets_the_base_commands_drawn(share):
             *_, info = env.step(np.zeros(12))
             standing.append(not np.any(info["base_command"]))
     assert all(standing) if share == 1.0 else not any(standing)
+
+
+def _goals(env: B2Z1Env, seed: int, goals: int) -> list[tuple[np.ndarray, np.ndarray]]:
+    """The world pose of each of the first ``goals`` EE goals of an episode (zero actions: the default stance)."""
+    env.reset(seed=seed)
+    out, steps = [], round(env.config.ee_goal_interval_s / mjcf.CONTROL_DT)
+    for _ in range(goals):
+        frame_pos, frame_rot = env._goal_frame()
+        out.append((frame_pos + frame_rot @ env.goal.end_pos, frame_rot @ mat_from_quat(env.goal.end_quat)))
+        for _ in range(steps):
+            env.step(np.zeros(12))
+    return out
+
+
+def test_bottle_share_draws_the_bottle_grasps_while_standing_only():
+    """bottle_share 1 with every command standing: each goal is a grasp 0.10 m above the ground,
+    0.55-0.85 m ahead, gripper down. With every command walking the coin is never drawn, so the
+    goals are those of bottle_share 0, one for one."""
+    from tawbc_data.sim.commands import BOTTLE_HEIGHT
+
+    env = B2Z1Env(terrain="flat", level=0, standing_share=1.0, bottle_share=1.0, domain_randomization=False)
+    for pos, rot in _goals(env, seed=3, goals=3):
+        assert pos[2] == pytest.approx(env.course.height(pos[0], pos[1]) + BOTTLE_HEIGHT, abs=1e-6)
+        np.testing.assert_allclose(rot[:, 0], [0.0, 0.0, -1.0], atol=1e-9)  # the gripper points down
+        assert 0.55 <= np.hypot(*(pos[:2] - env.base_pos[:2])) <= np.hypot(0.85, 0.25) + 0.05
+    walking = [B2Z1Env(terrain="flat", level=0, standing_share=0.0, bottle_share=b) for b in (0.0, 0.7)]
+    (plain, shared) = (_goals(e, seed=4, goals=2) for e in walking)
+    for (p0, r0), (p1, r1) in zip(plain, shared, strict=True):
+        np.testing.assert_array_equal(p0, p1)
+        np.testing.assert_array_equal(r0, r1)
+        assert abs(r0[2, 0] + 1.0) > 1e-3  # a sampler's goal, not a grasp
 
 
 def test_bad_actions_raise_before_the_simulator(flat_env):

@@ -69,6 +69,23 @@ WRIST_TO_EE = R.EE_OFFSET_FROM_JOINT6
 ARM_MOUNT = np.array(R.ARM_MOUNT, dtype=np.float64)
 
 
+# the paper's bottle: a grasp on the ground in front of the robot, gripper down (tawbc-eval --bottle,
+# --mixed-reach bottle; EnvConfig.bottle_share draws such goals in training)
+BOTTLE_HEIGHT = 0.10  # m above the ground
+BOTTLE_AHEAD, BOTTLE_SIDE = (0.55, 0.85), (-0.25, 0.25)  # m from the base, heading frame
+_GRIPPER_DOWN = np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]])  # EE x axis along -z
+
+
+def bottle_goal(rng: np.random.Generator, base_pos: np.ndarray, yaw: float, height) -> tuple[np.ndarray, np.ndarray]:
+    """A grasp ``BOTTLE_HEIGHT`` above the ground ``height(x, y)``, drawn ahead of the base in its heading
+    frame, gripper down: (position, rotation) in the world."""
+    c, s = np.cos(yaw), np.sin(yaw)
+    ahead, side = rng.uniform(*BOTTLE_AHEAD), rng.uniform(*BOTTLE_SIDE)
+    x, y = base_pos[0] + c * ahead - s * side, base_pos[1] + s * ahead + c * side
+    pos = np.array([x, y, height(x, y) + BOTTLE_HEIGHT])
+    return pos, np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]) @ _GRIPPER_DOWN
+
+
 def sampling_frame(g_pos: np.ndarray, g_rot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Frame S: G's orientation, origin translated by p_c expressed in G (eq. (4) and text)."""
     return g_pos + g_rot @ SPHERE_CENTRE_IN_G, g_rot

@@ -44,6 +44,7 @@ from tawbc_data.sim.commands import (
     BaseCommand,
     EEGoal,
     EEGoalSampler,
+    bottle_goal,
     sample_base_command,
 )
 from tawbc_data.sim.gait import GaitClock, foot_offset
@@ -87,6 +88,9 @@ class EnvConfig:
     base_command_interval_s: float = BASE_COMMAND_INTERVAL
     standing_share: float = STANDING_SHARE  # of the base commands drawn: stand still (the rest walk)
     ee_goal_interval_s: float = EE_GOAL_INTERVAL
+    # of the EE goals drawn while the base stands: the paper's bottle grasps (commands.bottle_goal), most
+    # of them beyond the FCP sphere, instead of the sampler's (fcp goals only; 0, the paper's, by default)
+    bottle_share: float = 0.0
 
     def __post_init__(self):
         allowed = ("course", *TERRAIN_TYPES)
@@ -111,10 +115,13 @@ class EnvConfig:
             ("base_command_interval_s", CONTROL_DT, 3600.0),
             ("ee_goal_interval_s", CONTROL_DT, 3600.0),
             ("standing_share", 0.0, 1.0),
+            ("bottle_share", 0.0, 1.0),
         ):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not lo <= value <= hi:
                 raise ValueError(f"{name} {value!r} is out of range; allowed: {lo} to {hi}")
+        if self.bottle_share > 0 and self.goal_sampling != "fcp":
+            raise ValueError(f"bottle_share is for fcp goals, not goal_sampling {self.goal_sampling!r}; allowed with it: 0")
         if self.exteroception not in EXTERO_MODES:
             raise ValueError(f"exteroception {self.exteroception!r} is unknown; allowed: {', '.join(EXTERO_MODES)}")
 
@@ -498,6 +505,11 @@ class B2Z1Env(gym.Env):
         self._sense_goal()
 
     def _new_goal(self) -> None:
+        share = self.config.bottle_share  # the coin is drawn only where it can land: 0 keeps the stream as it was
+        if share > 0 and self.base_command.standing and self.np_random.random() < share:
+            pos, rot = bottle_goal(self.np_random, self.base_pos, self.yaw, self.course.height)
+            self.set_ee_goal(pos, rot, self.config.ee_goal_interval_s, 0.0)
+            return
         ee_pos, ee_rot = self.arm.ee_pose(self.data)
         frame_pos, frame_rot = self._goal_frame()
         self.goal = self.goal_sampler.sample(self.np_random, frame_pos, frame_rot, self.base_pos, self.base_rot, ee_pos, ee_rot)
