@@ -141,7 +141,7 @@ def test_the_mixed_course_can_start_with_the_bottle_grasps(tmp_path):
     assert mc["reach_goals"] == "bottle" and mc["reach"]["E_eep"] > 0
     assert "bottle grasps reach goals" in (out / "metrics.md").read_text()
     from tawbc_data.dataset import load
-    from tawbc_data.evaluate import BOTTLE_HEIGHT
+    from tawbc_data.sim.commands import BOTTLE_HEIGHT
 
     frames = load(out / "episodes")
     first = int(frames.episode_start[-1])
