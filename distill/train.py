@@ -297,8 +297,14 @@ def evaluate_student(run_dir: Path, terrains: list[str], levels: list[int], epis
                 EnvConfig(terrain=t, level=level, episode_length_s=seconds, exteroception=policy.student.cfg.exteroception)
             )
             logs += [run_episode(env, policy, seed + 1000 * level + i) for i in range(episodes)]
-    plain = {k: [float(x) for x in v] if isinstance(v, list) else v for k, v in cell_metrics(logs).items()}
-    return {k: float(v) if isinstance(v, (int, float, np.floating)) else v for k, v in plain.items()}
+    return {k: _plain(v) for k, v in cell_metrics(logs).items()}
+
+
+def _plain(value):
+    """A metric as JSON holds it: floats, a list of floats, or None (a standard error of one episode)."""
+    if isinstance(value, list):
+        return [float(x) for x in value]
+    return None if value is None else float(value)
 
 
 def log(msg: str) -> None:
